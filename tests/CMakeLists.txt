@@ -1,0 +1,6 @@
+# Whole-project tests (those of a single component live in components/<name>/tests).
+
+# An out-of-tree project can find_package(cdik) from an install and link cdik::msgs.
+add_test(NAME find_package_cdik
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_find_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(find_package_cdik PROPERTIES LABELS package)
