@@ -1,0 +1,144 @@
+#pragma once
+// One control cycle of cdik (paper Section II, Fig. 1): CLIK regulator (eq. 7) -> constrained dynamics
+// solve (eqs. 1-6) -> minimum-acceleration optimal controller. Immutable SceneModel + preallocated
+// Workspace; step() never throws and never allocates.
+//
+// The CDS works in reduced (joint) coordinates with the metric W = J_T^T D J_T + epsilon M per chain
+// (J_T the tool Jacobian, D = diag(1, 1, 1, L^2, L^2, L^2), M the URDF joint-space inertia): the correction
+// Delta q = T^2 W^-1 J_N^T lambda of eq. (6) is the one that moves the tool the least, which is what keeps
+// the tool on the reference while the links are pushed out to the clearance.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <fcl/narrowphase/collision_request.h>
+#include <fcl/narrowphase/collision_result.h>
+#include <fcl/narrowphase/distance_request.h>
+#include <fcl/narrowphase/distance_result.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "cdik/core/controller_config.hpp"
+#include "cdik/core/kinematics.hpp"
+#include "cdik/core/limits.hpp"
+#include "cdik/core/pgs_solver.hpp"
+#include "cdik/core/scene_model.hpp"
+
+namespace cdik::core {
+
+class DynamicObstacleSource;
+
+/// What step() reports about the cycle, most severe first among the non-ok values.
+enum class StepStatus : std::uint8_t {
+  kOk = 0,
+  kInvalidInput,        ///< a target or the state was not finite; that chain holds
+  kPenetration,         ///< some pair overlapped; it is being pushed out (signed distance)
+  kContactOverflow,     ///< more than kMaxContacts contacts: the closest were kept
+  kSolverNotConverged,  ///< PGS hit its iteration cap; its best iterate was used
+};
+
+const char* toString(StepStatus status);
+
+/// A target of one chain: the tool pose in the scene frame.
+struct ChainTarget {
+  Eigen::Isometry3d X_ST = Eigen::Isometry3d::Identity();
+  bool valid = false;  ///< false: no target (the chain holds)
+};
+
+struct StepInput {
+  std::array<ChainTarget, kMaxChains> targets;  ///< one per chain, in model order
+  SceneVector q;                                ///< current joint positions of the scene
+  SceneVector qd;                               ///< current joint velocities
+  bool hold = false;                            ///< decelerate every chain to rest (still collision-safe)
+  const DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
+};
+
+/// A contact of the CDS: a pair within its clearance + detection margin at the current state.
+/// Contacts one pair can contribute: its nearest point and up to four manifold points (motion_core.cpp).
+inline constexpr int kManifoldSlots = 5;
+
+struct Contact {
+  int pair = -1;                 ///< index into SceneModel::pairs, or -1 for a dynamic obstacle
+  int feature = 0;               ///< 0: the pair's nearest point; 1..4: a manifold probe
+  int body_a = -1;               ///< robot body
+  int body_b = -1;               ///< robot body (self pair) or -1
+  double distance = 0.0;         ///< signed distance now, m
+  double clearance = 0.0;        ///< clearance of this pair, m
+  Eigen::Vector3d normal_S;      ///< unit normal that pushes body a away from b
+  Eigen::Vector3d p_SoA_S;       ///< nearest point on body a
+  Eigen::Vector3d p_SoB_S;       ///< nearest point on b
+};
+
+struct ChainReport {
+  /// Smallest link-obstacle distance of this chain, m: exact within the clearance + detection margin (and
+  /// within the report range of sceneMinimumDistance), a bounding-sphere lower bound beyond.
+  double min_distance = 0.0;
+  int closest_pair = -1;           ///< its pair, -1 for a dynamic obstacle or a lower bound
+  int closest_body_a = -1;         ///< robot body of that distance, -1 if none
+  double min_self_distance = 0.0;  ///< smallest link-link (same or other chain) distance, m, as above
+  int closest_self_pair = -1;
+  bool constraints_active = false; ///< some contact of this chain had lambda > 0
+  int contact_count = 0;
+  bool target_valid = false;
+};
+
+struct StepOutput {
+  SceneVector q_command;       ///< joint positions to command at the end of this cycle
+  SceneVector qd_command;      ///< joint velocities to command
+  SceneVector qdd_command;     ///< the optimal control action u = qdd_0
+  SceneVector q_clik;          ///< q + T qd_d: the CLIK prediction before the CDS
+  SceneVector q_predicted;     ///< q(X+): the physically plausible prediction of eq. (6)
+  std::array<ChainReport, kMaxChains> chains;
+  std::array<Eigen::Isometry3d, kMaxChains> X_ST_command;  ///< the tool at q_command
+  int contact_count = 0;
+  PgsResult pgs;
+  double ik_time_us = 0.0;
+  double cds_time_us = 0.0;
+  double total_time_us = 0.0;
+  StepStatus status = StepStatus::kOk;
+};
+
+/// Preallocated scratch of step(): sized once from the model, then reused every cycle.
+class Workspace {
+ public:
+  explicit Workspace(const SceneModel& model);
+
+  // Everything below is step()'s scratch; public so tests can inspect the last cycle.
+  std::array<ChainKinematics, kMaxChains> kinematics;
+  std::vector<fcl::Transform3d> X_S_robot_geometry;  ///< per robot body
+  std::vector<fcl::Transform3d> X_S_obstacle_geometry;
+  std::vector<Eigen::Vector3d> p_S_robot_center;      ///< bounding-sphere centres per robot body
+  std::vector<double> body_speed_bound;               ///< m/s, per robot body, this cycle
+  std::vector<double> lambda_by_pair;                 ///< warm start of PGS, by pair and manifold slot
+  std::array<Contact, kMaxContacts> contacts;
+  int contact_count = 0;
+  ContactJacobian J_N;
+  SceneByContact Winv_JNt;
+  DelassusMatrix G;
+  ContactVector eta;
+  ContactVector lambda;
+  ContactVector mu;  ///< multipliers of the command's safety projection
+  std::array<ChainMatrix, kMaxChains> metric;
+  std::array<Eigen::LLT<ChainMatrix>, kMaxChains> metric_factor;
+  std::array<ChainJacobian, kMaxChains> J_tool;
+  ChainMatrix M;
+  SceneVector qd_desired;
+  SceneVector q_at_target_check;
+  fcl::DistanceRequestd request_fast;    ///< GJK without signed distance: allocation-free
+  fcl::DistanceResultd result;
+  fcl::CollisionRequestd collision_request;  ///< penetration depth of overlapping pairs only
+  fcl::CollisionResultd collision_result;
+};
+
+/// One cycle. Never throws. `output` is fully written on return.
+StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspace& workspace,
+                const StepInput& input, StepOutput& output) noexcept;
+
+/// Distance report of the scene at joint positions q without running the controller (for tests, tools and
+/// the start-up search): fills workspace.contacts with every pair within `range` and returns the smallest
+/// distance over all pairs (obstacle and self). Never throws.
+double sceneMinimumDistance(const SceneModel& model, Workspace& workspace, const SceneVector& q, double range,
+                            const DynamicObstacleSource* dynamic_obstacles = nullptr) noexcept;
+
+}  // namespace cdik::core

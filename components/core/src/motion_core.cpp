@@ -1,0 +1,657 @@
+#include "cdik/core/motion_core.hpp"
+
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "cdik/core/dynamic_obstacles.hpp"
+
+namespace cdik::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>;
+
+constexpr double kDelassusRegularisation = 1e-3;
+
+std::size_t warmStartSlot(const Contact& contact) {
+  return static_cast<std::size_t>(contact.pair) * kManifoldSlots + static_cast<std::size_t>(contact.feature);
+}
+
+double microsecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
+}
+
+bool allFinite(const SceneVector& v) { return v.allFinite(); }
+
+bool isFinitePose(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
+
+/// Poses of every robot body (and bounding-sphere centre) from the chains' forward kinematics at q.
+void placeRobotBodies(const SceneModel& model, Workspace& ws, const SceneVector& q) {
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const ChainModel& chain = model.chains[c];
+    forwardKinematics(chain, q.data() + chain.dof_offset, ws.kinematics[c]);
+  }
+  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
+    const CollisionBody& body = model.robot_bodies[b];
+    const Eigen::Isometry3d X_SG =
+        ws.kinematics[static_cast<std::size_t>(body.chain)].X_SL[static_cast<std::size_t>(body.link)] * body.X_LG;
+    ws.X_S_robot_geometry[b] = X_SG;
+    ws.p_S_robot_center[b] = X_SG * body.p_GoCenter_G;
+  }
+}
+
+/// An upper bound of the speed of any point of each robot body, m/s, from the joint speeds |qd| and |qd_d|:
+/// sum over the joints that move the body of |qd_j| times the farthest reach of the body from joint j's axis
+/// origin (centre distance + bounding radius).
+void boundBodySpeeds(const SceneModel& model, Workspace& ws, const SceneVector& qd, const SceneVector& qd_desired) {
+  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
+    const CollisionBody& body = model.robot_bodies[b];
+    const ChainModel& chain = model.chains[static_cast<std::size_t>(body.chain)];
+    const ChainKinematics& kinematics = ws.kinematics[static_cast<std::size_t>(body.chain)];
+    double bound = 0.0;
+    for (int j = 0; j < body.link && j < chain.dof(); ++j) {
+      const int i = chain.dof_offset + j;
+      const double speed = std::max(std::abs(qd[i]), std::abs(qd_desired[i]));
+      const double reach = chain.joints[static_cast<std::size_t>(j)].type == JointType::kRevolute
+                               ? (ws.p_S_robot_center[b] - kinematics.p_SoJo_S[static_cast<std::size_t>(j)]).norm() +
+                                     body.bounding_radius
+                               : 1.0;
+      bound += speed * reach;
+    }
+    ws.body_speed_bound[b] = bound;
+  }
+}
+
+/// Keeps the contacts closest to violation when there are more than the buffer holds.
+bool insertContact(Workspace& ws, const Contact& contact) {
+  if (ws.contact_count < kMaxContacts) {
+    ws.contacts[static_cast<std::size_t>(ws.contact_count++)] = contact;
+    return true;
+  }
+  int worst = 0;
+  for (int i = 1; i < kMaxContacts; ++i) {
+    const Contact& c = ws.contacts[static_cast<std::size_t>(i)];
+    const Contact& w = ws.contacts[static_cast<std::size_t>(worst)];
+    if (c.distance - c.clearance > w.distance - w.clearance) worst = i;
+  }
+  Contact& replaced = ws.contacts[static_cast<std::size_t>(worst)];
+  if (contact.distance - contact.clearance < replaced.distance - replaced.clearance) replaced = contact;
+  return false;
+}
+
+/// Unit vector from b to a; falls back to `fallback` when the points coincide.
+Eigen::Vector3d separatingNormal(const Eigen::Vector3d& from_b, const Eigen::Vector3d& to_a,
+                                 const Eigen::Vector3d& fallback) {
+  const Eigen::Vector3d d = to_a - from_b;
+  const double length = d.norm();
+  if (length > 1e-9) return d / length;
+  const double fallback_length = fallback.norm();
+  if (fallback_length > 1e-12) return fallback / fallback_length;
+  return Eigen::Vector3d::UnitZ();
+}
+
+struct PairDistance {
+  double distance = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d p_SoA_S = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_SoB_S = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal_S = Eigen::Vector3d::UnitZ();
+  bool penetrating = false;
+};
+
+/// Exact distance of two placed geometries with FCL. The GJK without signed distance does not allocate;
+/// only an overlapping pair takes the signed-distance path (libccd EPA), which does.
+PairDistance geometryDistance(Workspace& ws, const fcl::CollisionGeometryd& a, const fcl::Transform3d& X_SA,
+                              const fcl::CollisionGeometryd& b, const fcl::Transform3d& X_SB,
+                              const Eigen::Vector3d& center_a, const Eigen::Vector3d& center_b) {
+  PairDistance out;
+  ws.result.clear();
+  fcl::distance(&a, X_SA, &b, X_SB, ws.request_fast, ws.result);
+  if (ws.result.min_distance > 0.0) {
+    out.distance = ws.result.min_distance;
+    out.p_SoA_S = ws.result.nearest_points[0];
+    out.p_SoB_S = ws.result.nearest_points[1];
+    out.normal_S = separatingNormal(out.p_SoB_S, out.p_SoA_S, center_a - center_b);
+    return out;
+  }
+  // Overlapping. libccd's signed distance (EPA) asserts on degenerate polytopes in FCL 0.7, so the depth comes
+  // from FCL's own GJK/EPA through collide() with one contact. Its normal points from a to b.
+  ws.collision_result.clear();
+  fcl::collide(&a, X_SA, &b, X_SB, ws.collision_request, ws.collision_result);
+  out.penetrating = true;
+  if (ws.collision_result.numContacts() > 0) {
+    const fcl::Contactd& contact = ws.collision_result.getContact(0);
+    out.distance = -std::abs(contact.penetration_depth);
+    out.normal_S = separatingNormal(contact.normal, Eigen::Vector3d::Zero(), center_a - center_b);
+    out.p_SoA_S = contact.pos;
+    out.p_SoB_S = contact.pos - out.distance * out.normal_S;
+  } else {
+    // Touching within round-off: zero distance along the centre line.
+    out.distance = 0.0;
+    out.normal_S = separatingNormal(center_b, center_a, Eigen::Vector3d::UnitZ());
+    out.p_SoA_S = ws.result.nearest_points[0];
+    out.p_SoB_S = ws.result.nearest_points[1];
+  }
+  return out;
+}
+
+struct CollisionScan {
+  bool penetration = false;
+  bool overflow = false;
+};
+
+/// Flat-on-flat and edge-on-flat contacts have no unique nearest point: GJK returns any point of the touching
+/// feature, and a single contact there lets the body pivot about it and creep into the clearance. So the
+/// feature's extent is probed by tilting body a by +-kTilt about the two axes normal to n (pivot: the nearest
+/// point) and querying again; each new nearest point, tilted back, that lies more than kMinSpacing from the
+/// others becomes one more contact of the pair, at its distance along n. Four GJK queries, only for pairs
+/// within clearance + detection margin. Each probe direction has its own warm-start slot (Contact::feature).
+void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transform3d& X_SA, const CollisionBody& b,
+                       const fcl::Transform3d& X_SB, const Contact& primary, CollisionScan& scan) {
+  constexpr double kTilt = 0.02;         // rad: large enough to pick a feature's extreme, small enough to stay local
+  constexpr double kMinSpacing = 0.004;  // m
+  const Eigen::Vector3d& n = primary.normal_S;
+  const Eigen::Vector3d t1 = n.unitOrthogonal();
+  const Eigen::Vector3d t2 = n.cross(t1);
+  std::array<Eigen::Vector3d, kManifoldSlots> points;
+  int count = 0;
+  int probe = 0;
+  points[static_cast<std::size_t>(count++)] = primary.p_SoA_S;
+  for (const Eigen::Vector3d* axis : {&t1, &t2}) {
+    for (const double sign : {1.0, -1.0}) {
+      ++probe;
+      // X_SA' = T(pivot) R T(-pivot) X_SA: body a tilted about the nearest point.
+      fcl::Transform3d tilt = fcl::Transform3d::Identity();
+      tilt.linear() = Eigen::AngleAxisd(sign * kTilt, *axis).toRotationMatrix();
+      tilt.translation() = primary.p_SoA_S - tilt.linear() * primary.p_SoA_S;
+      ws.result.clear();
+      fcl::distance(a.geometry.get(), tilt * X_SA, b.geometry.get(), X_SB, ws.request_fast, ws.result);
+      if (!(ws.result.min_distance > 0.0)) continue;
+      const Eigen::Vector3d p_a = tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0]);
+      bool distinct = true;
+      for (int i = 0; i < count; ++i) distinct = distinct && (p_a - points[static_cast<std::size_t>(i)]).norm() > kMinSpacing;
+      if (!distinct) continue;
+      points[static_cast<std::size_t>(count++)] = p_a;
+      Contact extra = primary;
+      extra.feature = probe;
+      extra.distance = primary.distance + n.dot(p_a - primary.p_SoA_S);
+      extra.p_SoA_S = p_a;
+      extra.p_SoB_S = p_a - extra.distance * n;
+      scan.overflow = !insertContact(ws, extra) || scan.overflow;
+    }
+  }
+}
+
+void noteChainDistance(StepOutput& output, int chain, bool self, double distance, int pair, int body_a) {
+  ChainReport& report = output.chains[static_cast<std::size_t>(chain)];
+  if (self) {
+    if (distance < report.min_self_distance) {
+      report.min_self_distance = distance;
+      report.closest_self_pair = pair;
+    }
+  } else if (distance < report.min_distance) {
+    report.min_distance = distance;
+    report.closest_pair = pair;
+    report.closest_body_a = body_a;
+  }
+}
+
+/// Finds every pair within its clearance + margin at the placed state (eq. 2's set N, measured now).
+/// Pairs farther than `report_range` are culled by bounding spheres and reported by that lower bound.
+CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
+                           const DynamicObstacleSource* dynamic_obstacles, double report_range,
+                           StepOutput& output) {
+  CollisionScan scan;
+  ws.contact_count = 0;
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    output.chains[c].min_distance = std::numeric_limits<double>::infinity();
+    output.chains[c].closest_pair = -1;
+    output.chains[c].closest_body_a = -1;
+    output.chains[c].min_self_distance = std::numeric_limits<double>::infinity();
+    output.chains[c].closest_self_pair = -1;
+    output.chains[c].contact_count = 0;
+  }
+  for (std::size_t p = 0; p < model.pairs.size(); ++p) {
+    const CollisionPair& pair = model.pairs[p];
+    const CollisionBody& a = model.robot_bodies[static_cast<std::size_t>(pair.body_a)];
+    const bool self = pair.kind == PairKind::kSelf;
+    const CollisionBody& b = self ? model.robot_bodies[static_cast<std::size_t>(pair.body_b)]
+                                  : model.obstacles[static_cast<std::size_t>(pair.body_b)];
+    const Eigen::Vector3d& center_a = ws.p_S_robot_center[static_cast<std::size_t>(pair.body_a)];
+    const Eigen::Vector3d center_b = self ? ws.p_S_robot_center[static_cast<std::size_t>(pair.body_b)]
+                                          : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] *
+                                                            b.p_GoCenter_G);
+    const double clearance = self ? config.self_clearance : config.clearance;
+    const double lower_bound = (center_a - center_b).norm() - a.bounding_radius - b.bounding_radius;
+    // A pair becomes a contact early enough for the bodies to be slowed before they reach the clearance: the
+    // detection range grows by how far they can close in one horizon at their current speed bound.
+    const double approach = ws.body_speed_bound[static_cast<std::size_t>(pair.body_a)] +
+                            (self ? ws.body_speed_bound[static_cast<std::size_t>(pair.body_b)] : 0.0);
+    const double detection = clearance + config.detection_margin + approach * config.horizon;
+    const double cutoff = std::max(detection, report_range);
+    if (lower_bound > cutoff) {
+      noteChainDistance(output, a.chain, self, lower_bound, -1, -1);
+      if (self) noteChainDistance(output, b.chain, self, lower_bound, -1, -1);
+      continue;
+    }
+    const fcl::Transform3d& X_SB = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
+                                        : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
+    const PairDistance d = geometryDistance(ws, *a.geometry, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)],
+                                            *b.geometry, X_SB, center_a, center_b);
+    scan.penetration = scan.penetration || d.penetrating;
+    noteChainDistance(output, a.chain, self, d.distance, static_cast<int>(p), pair.body_a);
+    if (self) noteChainDistance(output, b.chain, self, d.distance, static_cast<int>(p), pair.body_a);
+    if (d.distance > detection) continue;
+    Contact contact;
+    contact.pair = static_cast<int>(p);
+    contact.body_a = pair.body_a;
+    contact.body_b = self ? pair.body_b : -1;
+    contact.distance = d.distance;
+    contact.clearance = clearance;
+    contact.normal_S = d.normal_S;
+    contact.p_SoA_S = d.p_SoA_S;
+    contact.p_SoB_S = d.p_SoB_S;
+    scan.overflow = !insertContact(ws, contact) || scan.overflow;
+    if (!d.penetrating && d.distance <= clearance + config.detection_margin) {
+      addManifoldPoints(ws, a, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], b, X_SB, contact, scan);
+    }
+  }
+  if (dynamic_obstacles != nullptr) {
+    constexpr int kMaxHitsPerBody = 4;
+    std::array<ObstacleHit, kMaxHitsPerBody> hits;
+    for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
+      const CollisionBody& body = model.robot_bodies[b];
+      double nearest = std::numeric_limits<double>::infinity();
+      const int count = dynamic_obstacles->closestObstacles(
+          *body.geometry, ws.X_S_robot_geometry[b], ws.p_S_robot_center[b], body.bounding_radius,
+          config.clearance + config.detection_margin + ws.body_speed_bound[b] * config.horizon, hits.data(),
+          kMaxHitsPerBody, nearest);
+      noteChainDistance(output, body.chain, false, nearest, -1, static_cast<int>(b));
+      for (int h = 0; h < count; ++h) {
+        const ObstacleHit& hit = hits[static_cast<std::size_t>(h)];
+        scan.penetration = scan.penetration || hit.distance <= 0.0;
+        Contact contact;
+        contact.pair = -1;
+        contact.body_a = static_cast<int>(b);
+        contact.distance = hit.distance;
+        contact.clearance = config.clearance;
+        contact.normal_S = hit.normal_S;
+        contact.p_SoA_S = hit.p_SoA_S;
+        contact.p_SoB_S = hit.p_SoB_S;
+        scan.overflow = !insertContact(ws, contact) || scan.overflow;
+      }
+    }
+  }
+  for (int i = 0; i < ws.contact_count; ++i) {
+    const Contact& contact = ws.contacts[static_cast<std::size_t>(i)];
+    output.chains[static_cast<std::size_t>(model.robot_bodies[static_cast<std::size_t>(contact.body_a)].chain)]
+        .contact_count++;
+    if (contact.body_b >= 0) {
+      output.chains[static_cast<std::size_t>(model.robot_bodies[static_cast<std::size_t>(contact.body_b)].chain)]
+          .contact_count++;
+    }
+  }
+  return scan;
+}
+
+/// Scales v (one chain's joint velocities) uniformly so that no joint exceeds its scaled velocity limit.
+void limitChainVelocity(const ChainModel& chain, double scaling, double* v) {
+  double factor = 1.0;
+  for (int i = 0; i < chain.dof(); ++i) {
+    const double limit = chain.joints[static_cast<std::size_t>(i)].velocity_max * scaling;
+    if (std::abs(v[i]) * factor > limit) factor = limit / std::abs(v[i]);
+  }
+  if (factor < 1.0) {
+    for (int i = 0; i < chain.dof(); ++i) v[i] *= factor;
+  }
+}
+
+/// CLIK, eq. (7): qd_d = K J^dagger phi + (I - J^dagger J) k_n (q~ - q), with damped least squares.
+void clikVelocity(const ChainModel& chain, const ControllerConfig& config, const ChainKinematics& kinematics,
+                  const ChainTarget& target, const double* q, ChainJacobian& J, double* qd_desired) {
+  const int n = chain.dof();
+  toolJacobian(chain, kinematics, J);
+  Eigen::Matrix<double, 6, 1> phi;
+  phi.head<3>() = config.position_gain * (target.X_ST.translation() - kinematics.X_ST.translation());
+  phi.tail<3>() = config.orientation_gain * rotationLog(target.X_ST.linear() * kinematics.X_ST.linear().transpose());
+  // Saturation: a far target must not turn into a prediction far outside the range where the contact
+  // linearisation of the CDS holds; direction is kept.
+  const double linear = phi.head<3>().norm();
+  if (linear > config.max_tool_speed) phi.head<3>() *= config.max_tool_speed / linear;
+  const double angular = phi.tail<3>().norm();
+  if (angular > config.max_tool_angular_speed) phi.tail<3>() *= config.max_tool_angular_speed / angular;
+  Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+  JJt.diagonal().array() += config.damping * config.damping;
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> factor(JJt);
+  ChainVector task(n);
+  task.noalias() = J.transpose() * factor.solve(phi);
+  // Null-space posture term: (I - J^+ J) applied to the attractor.
+  ChainVector posture(n);
+  for (int i = 0; i < n; ++i) posture[i] = config.nullspace_gain * (chain.default_posture[i] - q[i]);
+  Eigen::Matrix<double, 6, 1> J_posture = J * posture;
+  ChainVector projected(n);
+  projected.noalias() = posture - J.transpose() * factor.solve(J_posture);
+  for (int i = 0; i < n; ++i) qd_desired[i] = task[i] + projected[i];
+}
+
+/// W = J_T^T D J_T + epsilon M of one chain, factorised. Returns false if not positive definite.
+bool factorMetric(const ChainModel& chain, const ControllerConfig& config, Workspace& ws, std::size_t c) {
+  const int n = chain.dof();
+  ChainJacobian& J = ws.J_tool[c];
+  toolJacobian(chain, ws.kinematics[c], J);
+  massMatrix(chain, ws.kinematics[c], ws.M);
+  const double L2 = config.metric_orientation_length * config.metric_orientation_length;
+  ChainMatrix& W = ws.metric[c];
+  W.resize(n, n);
+  W.noalias() = J.topRows<3>().transpose() * J.topRows<3>();
+  W.noalias() += L2 * (J.bottomRows<3>().transpose() * J.bottomRows<3>());
+  W += config.metric_inertia_weight * ws.M;
+  W.diagonal().array() += 1e-9;  // keeps W definite for massless, singular chains
+  ws.metric_factor[c].compute(W);
+  return ws.metric_factor[c].info() == Eigen::Success;
+}
+
+/// Adds sign * n^T J_p(point) of a contact to row `row` of J_N.
+void addContactRow(const SceneModel& model, Workspace& ws, int row, int body, const Eigen::Vector3d& point,
+                   const Eigen::Vector3d& normal, double sign, PointJacobian& Jv) {
+  const CollisionBody& b = model.robot_bodies[static_cast<std::size_t>(body)];
+  const ChainModel& chain = model.chains[static_cast<std::size_t>(b.chain)];
+  pointJacobian(chain, ws.kinematics[static_cast<std::size_t>(b.chain)], b.link, point, Jv);
+  for (int i = 0; i < chain.dof(); ++i) ws.J_N(row, chain.dof_offset + i) += sign * normal.dot(Jv.col(i));
+}
+
+/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates. Writes q(X+) into q_predicted.
+PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
+                                   const SceneVector& q, const SceneVector& qd_desired, StepOutput& output) {
+  const int s = ws.contact_count;
+  const int N = model.total_dof;
+  const double T = config.horizon;
+  output.q_predicted = q + T * qd_desired;
+  PgsResult pgs;
+  pgs.converged = true;
+  if (s == 0) {
+    std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
+    return pgs;
+  }
+  PointJacobian Jv(3, kMaxJointsPerChain);
+  ws.J_N.setZero(s, N);
+  for (int k = 0; k < s; ++k) {
+    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
+    addContactRow(model, ws, k, contact.body_a, contact.p_SoA_S, contact.normal_S, 1.0, Jv);
+    if (contact.body_b >= 0) addContactRow(model, ws, k, contact.body_b, contact.p_SoB_S, contact.normal_S, -1.0, Jv);
+  }
+  // W^-1 J_N^T, chain block by chain block (W is block diagonal).
+  ws.Winv_JNt.resize(N, s);
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const ChainModel& chain = model.chains[c];
+    const int n = chain.dof();
+    for (int k = 0; k < s; ++k) {
+      ChainVector column = ws.J_N.row(k).segment(chain.dof_offset, n).transpose();
+      ws.metric_factor[c].solveInPlace(column);
+      ws.Winv_JNt.col(k).segment(chain.dof_offset, n) = column;
+    }
+  }
+  ws.G.resize(s, s);
+  ws.G.noalias() = ws.J_N * ws.Winv_JNt;
+  // Contacts of one manifold are redundant (G is singular there) and PGS then crawls; a relative diagonal
+  // regularisation (constraint force mixing) makes the solution unique at a cost of 1e-3 of each multiplier's
+  // own effect.
+  for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + kDelassusRegularisation;
+  // eta of eq. (4): (-beta C / T - J_N V) / T, with C = d - rho_0 measured now and V the CLIK velocity.
+  ws.eta.resize(s);
+  ws.lambda.resize(s);
+  const ContactVector JN_V = ws.J_N * qd_desired;
+  for (int k = 0; k < s; ++k) {
+    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
+    const double violation = contact.distance - contact.clearance;
+    ws.eta[k] = (-config.baumgarte_beta * violation / T - JN_V[k]) / T;
+    ws.lambda[k] = contact.pair >= 0 ? ws.lambda_by_pair[warmStartSlot(contact)] : 0.0;
+  }
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda);
+  std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
+  for (int k = 0; k < s; ++k) {
+    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
+    if (contact.pair >= 0) ws.lambda_by_pair[warmStartSlot(contact)] = ws.lambda[k];
+    if (ws.lambda[k] > 0.0) {
+      output.chains[static_cast<std::size_t>(model.robot_bodies[static_cast<std::size_t>(contact.body_a)].chain)]
+          .constraints_active = true;
+      if (contact.body_b >= 0) {
+        output.chains[static_cast<std::size_t>(model.robot_bodies[static_cast<std::size_t>(contact.body_b)].chain)]
+            .constraints_active = true;
+      }
+    }
+  }
+  // Eq. (6) in joint coordinates: q(X+) = q + T V + T^2 W^-1 J_N^T lambda.
+  output.q_predicted.noalias() += (T * T) * (ws.Winv_JNt * ws.lambda);
+  return pgs;
+}
+
+/// Minimum-acceleration optimal control from {q, qd} to {q(X+), 0} over T; then symplectic Euler over dt,
+/// within the acceleration, velocity and position limits of each chain.
+void optimalControl(const SceneModel& model, const ControllerConfig& config, double dt, const SceneVector& q,
+                    const SceneVector& qd, StepOutput& output) {
+  const double T = config.horizon;
+  for (const ChainModel& chain : model.chains) {
+    const int o = chain.dof_offset;
+    const int n = chain.dof();
+    for (int i = 0; i < n; ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      output.q_predicted[o + i] = std::clamp(output.q_predicted[o + i], joint.position_min, joint.position_max);
+      output.qdd_command[o + i] = -(2.0 / (T * T)) * (3.0 * q[o + i] - 3.0 * output.q_predicted[o + i] + 2.0 * T * qd[o + i]);
+    }
+    // One factor for the whole chain keeps the joint-space direction (and so the tool path) of the action.
+    double factor = 1.0;
+    for (int i = 0; i < n; ++i) {
+      const double limit = chain.joints[static_cast<std::size_t>(i)].acceleration_max * config.acceleration_scaling;
+      if (std::abs(output.qdd_command[o + i]) * factor > limit) factor = limit / std::abs(output.qdd_command[o + i]);
+    }
+    for (int i = 0; i < n; ++i) {
+      output.qdd_command[o + i] *= factor;
+      output.qd_command[o + i] = qd[o + i] + dt * output.qdd_command[o + i];
+    }
+    limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + o);
+    for (int i = 0; i < n; ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      double next = q[o + i] + dt * output.qd_command[o + i];
+      if (next <= joint.position_min || next >= joint.position_max) {
+        next = std::clamp(next, joint.position_min, joint.position_max);
+        output.qd_command[o + i] = 0.0;
+      }
+      output.q_command[o + i] = next;
+    }
+  }
+}
+
+/// Safety projection of the command: the optimal controller lags the CDS prediction, so the velocity it
+/// commands may still close a contact faster than eq. (2) allows. The same Baumgarte bound is imposed on the
+/// commanded velocity, J_N qd_cmd >= -beta C / T, by one more LCP on the same Delassus matrix (no new
+/// distance query): qd_cmd += W^-1 J_N^T mu. Inactive (mu = 0) whenever the command already complies.
+PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config, Workspace& ws, double dt,
+                         const SceneVector& q, StepOutput& output) {
+  PgsResult pgs;
+  pgs.converged = true;
+  const int s = ws.contact_count;
+  if (s == 0) return pgs;
+  const ContactVector JN_qd = ws.J_N * output.qd_command;
+  bool needed = false;
+  for (int k = 0; k < s; ++k) {
+    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
+    ws.eta[k] = -config.baumgarte_beta * (contact.distance - contact.clearance) / config.horizon - JN_qd[k];
+    needed = needed || ws.eta[k] > 0.0;
+    ws.mu[k] = 0.0;
+  }
+  ws.mu.resize(s);
+  if (!needed) return pgs;
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu);
+  output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
+  for (const ChainModel& chain : model.chains) {
+    limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + chain.dof_offset);
+    for (int i = 0; i < chain.dof(); ++i) {
+      const int j = chain.dof_offset + i;
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      output.q_command[j] = std::clamp(q[j] + dt * output.qd_command[j], joint.position_min, joint.position_max);
+    }
+  }
+  return pgs;
+}
+
+StepStatus worse(StepStatus a, StepStatus b) {
+  // Order of severity: invalid input > penetration > overflow > not converged > ok.
+  auto rank = [](StepStatus s) {
+    switch (s) {
+      case StepStatus::kInvalidInput: return 4;
+      case StepStatus::kPenetration: return 3;
+      case StepStatus::kContactOverflow: return 2;
+      case StepStatus::kSolverNotConverged: return 1;
+      case StepStatus::kOk: return 0;
+    }
+    return 0;
+  };
+  return rank(a) >= rank(b) ? a : b;
+}
+
+}  // namespace
+
+const char* toString(StepStatus status) {
+  switch (status) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kInvalidInput: return "invalid input";
+    case StepStatus::kPenetration: return "penetration";
+    case StepStatus::kContactOverflow: return "contact overflow";
+    case StepStatus::kSolverNotConverged: return "solver not converged";
+  }
+  return "unknown";
+}
+
+Workspace::Workspace(const SceneModel& model)
+    : X_S_robot_geometry(model.robot_bodies.size()),
+      X_S_obstacle_geometry(model.obstacles.size()),
+      p_S_robot_center(model.robot_bodies.size()),
+      body_speed_bound(model.robot_bodies.size(), 0.0),
+      lambda_by_pair(model.pairs.size() * kManifoldSlots, 0.0),
+      request_fast(true, false, 0.0, 0.0, 1e-9, fcl::GST_INDEP),
+      collision_request(1, true, 1, false, true, fcl::GST_INDEP) {
+  for (std::size_t o = 0; o < model.obstacles.size(); ++o) X_S_obstacle_geometry[o] = model.obstacles[o].X_LG;
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const int n = model.chains[c].dof();
+    metric[c].setZero(n, n);
+    metric_factor[c].compute(ChainMatrix::Identity(n, n));
+    J_tool[c].setZero(6, n);
+  }
+  M.setZero(kMaxJointsPerChain, kMaxJointsPerChain);
+  qd_desired.setZero(model.total_dof);
+  q_at_target_check.setZero(model.total_dof);
+  J_N.setZero(kMaxContacts, model.total_dof);
+  Winv_JNt.setZero(model.total_dof, kMaxContacts);
+  G.setZero(kMaxContacts, kMaxContacts);
+  eta.setZero(kMaxContacts);
+  lambda.setZero(kMaxContacts);
+  mu.setZero(kMaxContacts);
+}
+
+double sceneMinimumDistance(const SceneModel& model, Workspace& workspace, const SceneVector& q, double range,
+                            const DynamicObstacleSource* dynamic_obstacles) noexcept {
+  ControllerConfig config;
+  config.clearance = range;
+  config.self_clearance = range;
+  config.detection_margin = 0.0;
+  StepOutput scratch;
+  placeRobotBodies(model, workspace, q);
+  std::fill(workspace.body_speed_bound.begin(), workspace.body_speed_bound.end(), 0.0);
+  scanContacts(model, config, workspace, dynamic_obstacles, range, scratch);
+  double minimum = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    minimum = std::min({minimum, scratch.chains[c].min_distance, scratch.chains[c].min_self_distance});
+  }
+  return minimum;
+}
+
+StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspace& ws, const StepInput& input,
+                StepOutput& output) noexcept {
+  const Clock::time_point start = Clock::now();
+  const double dt = config.loopPeriod();
+  StepStatus status = StepStatus::kOk;
+  const int N = model.total_dof;
+  output.q_command.resize(N);
+  output.qd_command.resize(N);
+  output.qdd_command.resize(N);
+  output.q_clik.resize(N);
+  output.q_predicted.resize(N);
+  output.contact_count = 0;
+  for (auto& report : output.chains) report = ChainReport{};
+
+  SceneVector q = input.q;
+  SceneVector qd = input.qd;
+  if (q.size() != N || qd.size() != N || !allFinite(q) || !allFinite(qd)) {
+    // No trustworthy state: command what we were given where finite, at rest. The caller must fix its input.
+    output.q_command = q.size() == N ? q : SceneVector::Zero(N);
+    for (int i = 0; i < N; ++i) {
+      if (!std::isfinite(output.q_command[i])) output.q_command[i] = 0.0;
+    }
+    output.qd_command.setZero(N);
+    output.qdd_command.setZero(N);
+    output.q_clik = output.q_command;
+    output.q_predicted = output.q_command;
+    output.status = StepStatus::kInvalidInput;
+    output.total_time_us = microsecondsSince(start);
+    return output.status;
+  }
+
+  // 1. CLIK (eq. 7) at the current state.
+  placeRobotBodies(model, ws, q);
+  ws.qd_desired.setZero(N);
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const ChainModel& chain = model.chains[c];
+    const ChainTarget& target = input.targets[c];
+    const bool usable = target.valid && isFinitePose(target.X_ST);
+    if (target.valid && !usable) status = worse(status, StepStatus::kInvalidInput);
+    output.chains[c].target_valid = usable;
+    if (!usable || input.hold) continue;  // holding: the CLIK velocity is zero, the OC brings the chain to rest
+    clikVelocity(chain, config, ws.kinematics[c], target, q.data() + chain.dof_offset, ws.J_tool[c],
+                 ws.qd_desired.data() + chain.dof_offset);
+    limitChainVelocity(chain, config.velocity_scaling, ws.qd_desired.data() + chain.dof_offset);
+  }
+  output.q_clik = q + config.horizon * ws.qd_desired;
+  output.ik_time_us = microsecondsSince(start);
+
+  // 2. CDS: contacts measured now, Delassus LCP by PGS, prediction q(X+) (eqs. 2-6).
+  const Clock::time_point cds_start = Clock::now();
+  boundBodySpeeds(model, ws, qd, ws.qd_desired);
+  const CollisionScan scan = scanContacts(model, config, ws, input.dynamic_obstacles, 0.0, output);
+  if (scan.penetration) status = worse(status, StepStatus::kPenetration);
+  if (scan.overflow) status = worse(status, StepStatus::kContactOverflow);
+  bool metric_ok = true;
+  if (ws.contact_count > 0) {
+    for (std::size_t c = 0; c < model.chains.size(); ++c) metric_ok = factorMetric(model.chains[c], config, ws, c) && metric_ok;
+  }
+  output.pgs = solveConstrainedDynamics(model, config, ws, q, ws.qd_desired, output);
+  if (!metric_ok || !output.q_predicted.allFinite()) {
+    // A numerically broken solve must never move the robot: predict rest at the current state.
+    output.q_predicted = q;
+    status = worse(status, StepStatus::kSolverNotConverged);
+  }
+  if (!output.pgs.converged) status = worse(status, StepStatus::kSolverNotConverged);
+  output.contact_count = ws.contact_count;
+  output.cds_time_us = microsecondsSince(cds_start);
+
+  // 3. Optimal controller towards {q(X+), 0}, then symplectic Euler.
+  optimalControl(model, config, dt, q, qd, output);
+  if (metric_ok && ws.contact_count > 0) {
+    const PgsResult safety = projectCommand(model, config, ws, dt, q, output);
+    if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);
+  }
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    ChainKinematics& kinematics = ws.kinematics[c];
+    forwardKinematics(model.chains[c], output.q_command.data() + model.chains[c].dof_offset, kinematics);
+    output.X_ST_command[c] = kinematics.X_ST;
+  }
+  output.status = status;
+  output.total_time_us = microsecondsSince(start);
+  return status;
+}
+
+}  // namespace cdik::core

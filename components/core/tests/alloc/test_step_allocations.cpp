@@ -1,0 +1,133 @@
+// Proves that step() does not touch the heap after construction: every malloc/calloc/realloc (operator new
+// goes through malloc) of the process is counted while 10,000 cycles run, FCL distance queries included.
+// A separate executable, because replacing malloc must not affect the other tests. Skipped under ASan,
+// which owns malloc.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+
+#include "cdik/core/ik_search.hpp"
+#include "cdik/core/motion_core.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define CDIK_COUNT_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CDIK_COUNT_ALLOCATIONS 0
+#endif
+#endif
+#ifndef CDIK_COUNT_ALLOCATIONS
+#define CDIK_COUNT_ALLOCATIONS 1
+#endif
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+#if CDIK_COUNT_ALLOCATIONS
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+
+void* malloc(size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace cdik::core {
+namespace {
+
+/// Runs `cycles` cycles of a scene along a target path; returns the heap allocations counted during them.
+long allocationsOver(const SceneModel& model, const ControllerConfig& config, const SceneVector& q0,
+                     const std::vector<std::array<ChainTarget, kMaxChains>>& path, int cycles, long& contact_cycles) {
+  Workspace ws(model);
+  StepInput input;
+  StepOutput output;
+  input.q = q0;
+  input.qd = SceneVector::Zero(model.total_dof);
+  // Warm-up outside the count: first-use allocations inside FCL's result vectors are part of construction.
+  for (int k = 0; k < 100; ++k) {
+    input.targets = path[static_cast<std::size_t>(k) % path.size()];
+    step(model, config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+  }
+  contact_cycles = 0;
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 0; k < cycles; ++k) {
+    input.targets = path[static_cast<std::size_t>(k) % path.size()];
+    step(model, config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    if (output.contact_count > 0) ++contact_cycles;
+  }
+  g_counting = false;
+  return g_allocations.load();
+}
+
+TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {
+  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
+  const SceneFile scene = loadSceneFile("ur10e_box");
+  const SceneModel model = buildScene(scene.spec);
+  // The tool presses on the front face of the box and slides along it: contacts in most cycles.
+  std::vector<std::array<ChainTarget, kMaxChains>> path;
+  for (int k = 0; k < 1000; ++k) {
+    std::array<ChainTarget, kMaxChains> targets{};
+    targets[0].valid = true;
+    targets[0].X_ST.linear() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+    targets[0].X_ST.translation() = Eigen::Vector3d(0.12 * std::sin(2 * M_PI * k / 1000.0), -0.675, 0.05);
+    path.push_back(targets);
+  }
+  std::string why;
+  const auto start = findCollisionFreeIk(model, scene.config, path.front(), {}, why);
+  ASSERT_TRUE(start) << why;
+  long contact_cycles = 0;
+  const long allocations = allocationsOver(model, scene.config, start->q, path, 10000, contact_cycles);
+  EXPECT_GT(contact_cycles, 9000) << "the test must exercise the contact path";
+  EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
+}
+
+TEST(StepAllocations, NoHeapAllocationInTheBimanualScene) {
+  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
+  const SceneFile scene = loadSceneFile("bimanual_ur5");
+  const SceneModel model = buildScene(scene.spec);
+  SceneVector q0(model.total_dof);
+  for (const ChainModel& chain : model.chains) q0.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
+  Workspace ws(model);
+  sceneMinimumDistance(model, ws, q0, 0.0);
+  const Eigen::Vector3d centre(0.55, 0.0, -0.10);
+  std::vector<std::array<ChainTarget, kMaxChains>> path;
+  for (int k = 0; k < 1000; ++k) {
+    const double phase = 0.5 - 0.5 * std::cos(2.0 * M_PI * k / 1000.0);
+    std::array<ChainTarget, kMaxChains> targets{};
+    for (std::size_t c = 0; c < 2; ++c) {
+      targets[c].valid = true;
+      targets[c].X_ST = ws.kinematics[c].X_ST;
+      targets[c].X_ST.translation() += phase * (centre - ws.kinematics[c].X_ST.translation());
+    }
+    path.push_back(targets);
+  }
+  long contact_cycles = 0;
+  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, contact_cycles);
+  EXPECT_GT(contact_cycles, 1000);
+  EXPECT_EQ(allocations, 0);
+}
+
+}  // namespace
+}  // namespace cdik::core

@@ -1,0 +1,201 @@
+// The control law end to end on the embedded scenes: clearance kept from random collision-free starts
+// towards random targets, hold behaviour, bad input, and the pieces of step()'s report.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "cdik/core/ik_search.hpp"
+#include "cdik/core/motion_core.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+
+namespace cdik::core {
+namespace {
+
+struct Fixture {
+  SceneFile scene;
+  SceneModel model;
+};
+
+Fixture load(const std::string& name) {
+  Fixture f{loadSceneFile(name), {}};
+  f.model = buildScene(f.scene.spec);
+  return f;
+}
+
+SceneVector defaultPosture(const SceneModel& model) {
+  SceneVector q(model.total_dof);
+  for (const ChainModel& chain : model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
+  return q;
+}
+
+/// Random targets around and inside the box: the controller must keep the clearance whatever is asked.
+TEST(MotionCore, KeepsTheClearanceFromCollisionFreeStatesTowardsRandomTargets) {
+  const Fixture f = load("ur10e_box");
+  ControllerConfig config = f.scene.config;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  double worst_obstacle_violation = 0.0, worst_self_violation = 0.0;
+  long active_cycles = 0, cycles = 0;
+  for (int episode = 0; episode < 24; ++episode) {
+    config.clearance = 0.005 + 0.005 * (episode % 3);
+    input.q = defaultPosture(f.model);
+    input.qd = SceneVector::Zero(f.model.total_dof);
+    ASSERT_GT(sceneMinimumDistance(f.model, ws, input.q, 1.0), config.clearance);
+    for (int leg = 0; leg < 3; ++leg) {
+      // A target pose near the box (possibly inside it), tool pointing roughly at the box.
+      ChainTarget target;
+      target.valid = true;
+      target.X_ST.translation() = Eigen::Vector3d(0.3 * unit(rng), -0.8 + 0.25 * unit(rng), 0.3 * unit(rng));
+      target.X_ST.linear() = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
+                              Eigen::AngleAxisd(0.6 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()))
+                                 .toRotationMatrix();
+      input.targets[0] = target;
+      for (int k = 0; k < 250; ++k) {
+        step(f.model, config, ws, input, output);
+        input.q = output.q_command;
+        input.qd = output.qd_command;
+        ++cycles;
+        if (output.chains[0].constraints_active) ++active_cycles;
+        worst_obstacle_violation = std::max(worst_obstacle_violation, config.clearance - output.chains[0].min_distance);
+        worst_self_violation = std::max(worst_self_violation, config.self_clearance - output.chains[0].min_self_distance);
+      }
+    }
+  }
+  EXPECT_GT(active_cycles, cycles / 10) << "the targets must make the constraints work";
+  EXPECT_LT(worst_obstacle_violation, 0.5e-3) << "obstacle clearance violated by " << worst_obstacle_violation << " m";
+  EXPECT_LT(worst_self_violation, 0.5e-3) << "self clearance violated by " << worst_self_violation << " m";
+}
+
+TEST(MotionCore, HoldDeceleratesToRestAndStaysCollisionSafe) {
+  const Fixture f = load("ur10e_box");
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Constant(f.model.total_dof, 0.5);  // moving when the operator goes silent
+  input.hold = true;
+  double speed = input.qd.norm();
+  for (int k = 0; k < 250; ++k) {
+    step(f.model, f.scene.config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    EXPECT_LE(output.qd_command.norm(), speed + 1e-12) << "cycle " << k;
+    speed = output.qd_command.norm();
+  }
+  EXPECT_LT(speed, 1e-3);
+}
+
+TEST(MotionCore, NonFiniteInputIsReportedAndNeverMovesTheRobot) {
+  const Fixture f = load("ur10e_box");
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  input.targets[0].valid = true;
+  input.targets[0].X_ST.translation() = Eigen::Vector3d(std::nan(""), 0, 0);
+  EXPECT_EQ(step(f.model, f.scene.config, ws, input, output), StepStatus::kInvalidInput);
+  EXPECT_FALSE(output.chains[0].target_valid);
+  EXPECT_TRUE(output.q_command.allFinite());
+  EXPECT_LT((output.q_command - input.q).norm(), 1e-12);
+
+  input.targets[0].valid = false;
+  input.q[2] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(step(f.model, f.scene.config, ws, input, output), StepStatus::kInvalidInput);
+  EXPECT_TRUE(output.q_command.allFinite());
+  EXPECT_EQ(output.qd_command.norm(), 0.0);
+
+  input.q = SceneVector::Zero(3);  // wrong size
+  EXPECT_EQ(step(f.model, f.scene.config, ws, input, output), StepStatus::kInvalidInput);
+}
+
+TEST(MotionCore, ReachesAFreeTargetAndReportsTimings) {
+  const Fixture f = load("ur10e_box");
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  sceneMinimumDistance(f.model, ws, input.q, 0.0);
+  ChainTarget target;
+  target.valid = true;
+  target.X_ST = ws.kinematics[0].X_ST;
+  target.X_ST.translation() += Eigen::Vector3d(0.05, 0.0, 0.10);  // free space above the start
+  input.targets[0] = target;
+  for (int k = 0; k < 500; ++k) {
+    EXPECT_EQ(step(f.model, f.scene.config, ws, input, output), StepStatus::kOk);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+  }
+  EXPECT_LT((output.X_ST_command[0].translation() - target.X_ST.translation()).norm(), 1e-4);
+  EXPECT_GT(output.total_time_us, 0.0);
+  EXPECT_GE(output.total_time_us, output.ik_time_us);
+  EXPECT_FALSE(output.chains[0].constraints_active);
+}
+
+TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
+  const Fixture f = load("ur10e_box");
+  ControllerConfig config = f.scene.config;
+  config.clearance = 0.01;
+  // Start touching the box face (target on the surface), then the target stays: the CDS pushes to rho_0.
+  ChainTarget target;
+  target.valid = true;
+  target.X_ST.translation() = Eigen::Vector3d(0.0, -0.68, 0.0);
+  target.X_ST.linear() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  std::array<ChainTarget, kMaxChains> targets{};
+  targets[0] = target;
+  std::string why;
+  const auto start = findCollisionFreeIk(f.model, config, targets, {}, why);
+  ASSERT_TRUE(start) << why;
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = start->q;
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  input.targets = targets;
+  for (int k = 0; k < 400; ++k) {
+    step(f.model, config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+  }
+  EXPECT_NEAR(output.chains[0].min_distance, config.clearance, 2e-4);
+  EXPECT_TRUE(output.chains[0].constraints_active);
+  EXPECT_GT(output.pgs.iterations, 0);
+  EXPECT_LT(output.pgs.residual * config.horizon * config.horizon, 1e-6) << output.pgs.iterations << " iterations, " << output.contact_count << " contacts";
+}
+
+TEST(MotionCore, BimanualChainsAvoidEachOther) {
+  const Fixture f = load("bimanual_ur5");
+  ASSERT_EQ(f.model.chains.size(), 2u);
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  sceneMinimumDistance(f.model, ws, input.q, 0.0);
+  // Both tools asked to the same point between them: they must stop at the self clearance.
+  const Eigen::Vector3d meeting = 0.5 * (ws.kinematics[0].X_ST.translation() + ws.kinematics[1].X_ST.translation());
+  for (int c = 0; c < 2; ++c) {
+    input.targets[static_cast<std::size_t>(c)].valid = true;
+    input.targets[static_cast<std::size_t>(c)].X_ST = ws.kinematics[static_cast<std::size_t>(c)].X_ST;
+    input.targets[static_cast<std::size_t>(c)].X_ST.translation() = meeting;
+  }
+  double worst = 0.0;
+  for (int k = 0; k < 500; ++k) {
+    step(f.model, f.scene.config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    for (int c = 0; c < 2; ++c) {
+      worst = std::max(worst, f.scene.config.self_clearance - output.chains[static_cast<std::size_t>(c)].min_self_distance);
+    }
+  }
+  EXPECT_TRUE(output.chains[0].constraints_active || output.chains[1].constraints_active);
+  EXPECT_LT(worst, 1e-3);
+}
+
+}  // namespace
+}  // namespace cdik::core

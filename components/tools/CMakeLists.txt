@@ -1,0 +1,24 @@
+# cdik tools: the offline tracker, the circumnavigation reference, Table I, and the benchmarks.
+add_library(cdik_tools STATIC
+  src/circumnavigation.cpp src/track_output.cpp src/tracker.cpp src/tracking_metrics.cpp src/trajectory_csv.cpp)
+cdik_strict_warnings(cdik_tools)
+target_include_directories(cdik_tools PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(cdik_tools PUBLIC cdik_core)
+
+foreach(app IN ITEMS track circumnavigation table1)
+  add_executable(cdik-${app} apps/cdik_${app}.cpp)
+  cdik_strict_warnings(cdik-${app})
+  target_link_libraries(cdik-${app} PRIVATE cdik_tools CLI11::CLI11)
+  install(TARGETS cdik-${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+
+if(CDIK_BUILD_BENCHMARKS)
+  add_executable(cdik_bench_cycle bench/bench_cycle.cpp)
+  cdik_strict_warnings(cdik_bench_cycle)
+  target_link_libraries(cdik_bench_cycle PRIVATE cdik_tools benchmark::benchmark)
+endif()
+
+if(CDIK_BUILD_TESTS)
+  file(GLOB cdik_tools_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")
+  cdik_add_gtest(cdik_tools_tests SOURCES ${cdik_tools_test_sources} LIBS cdik_tools)
+endif()

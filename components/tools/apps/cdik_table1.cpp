@@ -1,0 +1,104 @@
+// cdik-table1: regenerates the paper's Table I (obstacle circumnavigation on ur10e_box at 125 Hz, T = 0.2 s)
+// with cdik's controller, in the paper's format (median +- IQR), plus the figures the paper leaves out.
+#include <CLI/CLI.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include "cdik/core/embedded_description.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+#include "cdik/tools/circumnavigation.hpp"
+#include "cdik/tools/track_output.hpp"
+#include "cdik/tools/tracker.hpp"
+#include "cdik/tools/tracking_metrics.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cdik-table1: the paper's Table I, regenerated"};
+  std::vector<double> clearances_mm = {5, 10, 15};
+  std::string out_dir, real_meshes;
+  double speed = 0.04;
+  app.add_option("--clearances", clearances_mm, "clearances rho_0 in mm")->delimiter(',');
+  app.add_option("--out-dir", out_dir, "write the reference and the tracked CSV of each run here");
+  app.add_option("--real-meshes", real_meshes,
+                 "folder that holds ur_description/ (e.g. ../shared/data): use the real UR10e collision meshes");
+  std::vector<std::string> overrides;
+  app.add_option("--param", overrides, "override a controller parameter: name=value (repeatable)");
+  app.add_option("--speed", speed, "mean reference speed along the faces, m/s")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    cdik::core::SceneFile scene = cdik::core::loadSceneFile("ur10e_box");
+    std::string meshes = "embedded convex meshes";
+    if (!real_meshes.empty()) {
+      const std::string previous = std::getenv("CDIK_PACKAGE_PATH") ? std::getenv("CDIK_PACKAGE_PATH") : "";
+      setenv("CDIK_PACKAGE_PATH", (real_meshes + (previous.empty() ? "" : ":" + previous)).c_str(), 1);
+      scene.spec.chains.at(0).urdf_xml =
+          cdik::core::embeddedRobotUrdf("ur10e", "package://ur_description/meshes/ur10e/collision/");
+      meshes = "real UR10e meshes (convex hulls) from " + real_meshes;
+    }
+    for (const std::string& assignment : overrides) {
+      const std::size_t equals = assignment.find('=');
+      const auto* spec = cdik::core::findParameterSpec(assignment.substr(0, equals));
+      if (equals == std::string::npos || spec == nullptr) throw std::invalid_argument("--param " + assignment + ": unknown");
+      const double value = std::stod(assignment.substr(equals + 1));
+      const std::string problem = cdik::core::checkParameterValue(*spec, value);
+      if (!problem.empty()) throw std::invalid_argument("--param: " + problem);
+      cdik::core::setParameterValue(scene.config, *spec, value);
+    }
+    const cdik::core::SceneModel model = cdik::core::buildScene(scene.spec);
+    cdik::tools::CircumnavigationOptions reference_options;
+    reference_options.linear_speed = speed;
+    const auto reference = cdik::tools::makeCircumnavigation(reference_options);
+    if (!out_dir.empty()) {
+      std::filesystem::create_directories(out_dir);
+      cdik::tools::writeTrajectoryCsv(out_dir + "/circumnavigation.csv", reference);
+    }
+    std::cout << "TABLE I (cdik): obstacle circumnavigation, ur10e_box, " << meshes << ", 125 Hz, T = "
+              << scene.config.horizon << " s, reference " << reference.back().t << " s at " << speed * 1e3
+              << " mm/s mean\n";
+    std::cout << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) | cycle us (med/p99)\n";
+    for (double clearance_mm : clearances_mm) {
+      cdik::core::ControllerConfig config = scene.config;
+      config.clearance = clearance_mm * 1e-3;
+      config.validate();
+      std::vector<cdik::tools::TrackingPoint> points;
+      std::vector<double> cycle_us;
+      std::ofstream tracked;
+      if (!out_dir.empty()) {
+        tracked.open(out_dir + "/tracked_" + std::to_string(static_cast<int>(clearance_mm)) + "mm.csv");
+        cdik::tools::writeTrackHeader(tracked, model);
+      }
+      std::size_t cursor = 0;
+      cdik::tools::runTracker(model, config, reference, cdik::tools::TrackerOptions{},
+                              [&](const cdik::tools::TrackedRow& row) {
+                                while (cursor + 1 < reference.size() && reference[cursor + 1].t <= row.t + 1e-12) ++cursor;
+                                cdik::tools::TrackingPoint point;
+                                point.t = row.t;
+                                point.X_ST_reference = reference[cursor].X_ST;
+                                point.X_ST_achieved = row.output->X_ST_command[0];
+                                point.min_distance = row.output->chains[0].min_distance;
+                                points.push_back(point);
+                                cycle_us.push_back(row.output->total_time_us);
+                                if (tracked.is_open()) writeTrackRow(tracked, model, row);
+                              });
+      const auto metrics = cdik::tools::computeTrackingMetrics(points);
+      std::sort(cycle_us.begin(), cycle_us.end());
+      const double p50 = cycle_us[cycle_us.size() / 2];
+      const double p99 = cycle_us[static_cast<std::size_t>(0.99 * static_cast<double>(cycle_us.size() - 1))];
+      std::cout << std::fixed << std::setprecision(2) << std::setw(9) << clearance_mm << " | " << std::setw(6)
+                << metrics.position_error_mm.median << " +- " << std::setw(5) << metrics.position_error_mm.iqr << " | "
+                << std::setw(6) << metrics.velocity_error_mm_s.median << " +- " << std::setw(5)
+                << metrics.velocity_error_mm_s.iqr << " | " << std::setw(6) << metrics.angular_error_deg.median
+                << " +- " << std::setw(5) << metrics.angular_error_deg.iqr << " | " << std::setw(13)
+                << metrics.min_distance_mm << " | " << std::setprecision(1) << p50 << " / " << p99 << "\n";
+    }
+    std::cout << "(paper, Table I: 5 +- 1.1, 9.8 +- 0.3, 15 +- 1.2 mm; e_v 0.3 +- 2.2, 0.5 +- 4.7, 0.9 +- 7.1 mm/s)\n";
+  } catch (const std::exception& error) {
+    std::cerr << "cdik-table1: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

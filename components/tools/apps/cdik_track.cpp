@@ -1,0 +1,60 @@
+// cdik-track: offline tracking of a sampled trajectory with the real-time step(), in simulated time.
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <iostream>
+
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+#include "cdik/tools/track_output.hpp"
+#include "cdik/tools/tracker.hpp"
+#include "cdik/tools/trajectory_csv.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cdik-track: run cdik's control loop offline on a sampled trajectory"};
+  std::string scene_name = "ur10e_box", trajectory_path, out_path;
+  double clearance = -1.0, settle = 2.0;
+  std::vector<double> initial_q;
+  app.add_option("--scene", scene_name, "scene file or embedded scene name (ur10e_box, bimanual_ur5)");
+  app.add_option("--trajectory", trajectory_path, "input CSV: t,chain,x,y,z,qx,qy,qz,qw")->required();
+  app.add_option("--out", out_path, "output CSV, one row per cycle per chain")->required();
+  app.add_option("--clearance", clearance, "obstacle clearance rho_0 in m (overrides the scene's)");
+  app.add_option("--settle", settle, "seconds of tracking the first sample before t = 0")->check(CLI::NonNegativeNumber);
+  app.add_option("--initial-q", initial_q, "start joint positions of the whole scene, rad (else a collision-free IK)")
+      ->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+  try {
+    cdik::core::SceneFile scene = cdik::core::loadSceneFile(scene_name);
+    if (clearance >= 0.0) {
+      const auto* spec = cdik::core::findParameterSpec("clearance");
+      const std::string problem = cdik::core::checkParameterValue(*spec, clearance);
+      if (!problem.empty()) throw std::invalid_argument("--clearance: " + problem);
+      scene.config.clearance = clearance;
+    }
+    const cdik::core::SceneModel model = cdik::core::buildScene(scene.spec);
+    std::vector<std::string> chains;
+    for (const auto& chain : model.chains) chains.push_back(chain.name);
+    const auto samples = cdik::tools::readTrajectoryCsv(trajectory_path, chains);
+    cdik::tools::TrackerOptions options;
+    options.settle = settle;
+    if (!initial_q.empty()) options.initial_q = Eigen::Map<const Eigen::VectorXd>(initial_q.data(), static_cast<Eigen::Index>(initial_q.size()));
+    std::ofstream out(out_path);
+    if (!out) throw std::runtime_error("cannot write " + out_path);
+    cdik::tools::writeTrackHeader(out, model);
+    const double end = samples.back().t;
+    const auto summary = cdik::tools::runTracker(
+        model, scene.config, samples, options, [&](const cdik::tools::TrackedRow& row) { writeTrackRow(out, model, row); },
+        [&](double t) { std::cerr << "cdik-track: t = " << t << " / " << end << " s\r" << std::flush; });
+    std::cerr << "\n";
+    std::cout << "cdik-track: scene " << scene.source << ", clearance " << scene.config.clearance << " m, "
+              << summary.cycles << " cycles (" << summary.non_ok_cycles << " not ok)\n"
+              << "cdik-track: start state (" << summary.initial_q_origin << "): ["
+              << summary.initial_q.transpose().format(Eigen::IOFormat(6, 0, ", ", ", ")) << "] rad, minimum distance "
+              << summary.initial_min_distance << " m\n"
+              << "cdik-track: wrote " << out_path << "\n";
+  } catch (const std::exception& error) {
+    std::cerr << "cdik-track: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,106 @@
+// Cycle time of step() on the embedded scenes, with the operator moving along the circumnavigation
+// (ur10e_box) or a bimanual reach (bimanual_ur5). Prints Google Benchmark figures plus p50 / p99 counters.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "cdik/core/ik_search.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+#include "cdik/tools/circumnavigation.hpp"
+
+namespace {
+
+using namespace cdik;
+
+struct Scenario {
+  core::SceneFile scene;
+  core::SceneModel model;
+  std::vector<std::array<core::ChainTarget, core::kMaxChains>> targets;  // one per cycle
+  core::SceneVector q0;
+};
+
+Scenario makeUr10eBox() {
+  Scenario s{core::loadSceneFile("ur10e_box"), {}, {}, {}};
+  s.model = core::buildScene(s.scene.spec);
+  for (const tools::PoseSample& sample : tools::makeCircumnavigation({})) {
+    std::array<core::ChainTarget, core::kMaxChains> t{};
+    t[0] = {sample.X_ST, true};
+    s.targets.push_back(t);
+  }
+  std::string why;
+  s.q0 = core::findCollisionFreeIk(s.model, s.scene.config, s.targets.front(), {}, why).value().q;
+  return s;
+}
+
+Scenario makeBimanual() {
+  Scenario s{core::loadSceneFile("bimanual_ur5"), {}, {}, {}};
+  s.model = core::buildScene(s.scene.spec);
+  core::SceneVector q(s.model.total_dof);
+  core::Workspace ws(s.model);
+  for (const auto& chain : s.model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
+  // Both tools move towards the central box and back: constraints become active on the way.
+  core::sceneMinimumDistance(s.model, ws, q, 0.0);
+  std::array<Eigen::Isometry3d, 2> start{ws.kinematics[0].X_ST, ws.kinematics[1].X_ST};
+  const Eigen::Vector3d centre(0.55, 0.0, -0.10);
+  for (int k = 0; k < 2500; ++k) {
+    const double phase = 0.5 - 0.5 * std::cos(2.0 * M_PI * k / 1250.0);
+    std::array<core::ChainTarget, core::kMaxChains> t{};
+    for (int c = 0; c < 2; ++c) {
+      t[static_cast<std::size_t>(c)].valid = true;
+      t[static_cast<std::size_t>(c)].X_ST = start[static_cast<std::size_t>(c)];
+      t[static_cast<std::size_t>(c)].X_ST.translation() += phase * (centre - start[static_cast<std::size_t>(c)].translation());
+    }
+    s.targets.push_back(t);
+  }
+  s.q0 = q;
+  return s;
+}
+
+void runScenario(benchmark::State& state, const Scenario& s) {
+  core::Workspace ws(s.model);
+  core::StepInput input;
+  core::StepOutput output;
+  input.q = s.q0;
+  input.qd = core::SceneVector::Zero(s.model.total_dof);
+  std::vector<double> times;
+  times.reserve(1 << 20);
+  std::size_t k = 0;
+  for (auto _ : state) {
+    input.targets = s.targets[k];
+    const auto start = std::chrono::steady_clock::now();
+    core::step(s.model, s.scene.config, ws, input, output);
+    times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    benchmark::DoNotOptimize(output.q_command.data());
+    if (++k == s.targets.size()) {
+      k = 0;
+      input.q = s.q0;
+      input.qd.setZero();
+    }
+  }
+  std::sort(times.begin(), times.end());
+  if (!times.empty()) {
+    state.counters["p50_us"] = times[times.size() / 2];
+    state.counters["p99_us"] = times[static_cast<std::size_t>(0.99 * static_cast<double>(times.size() - 1))];
+    state.counters["max_us"] = times.back();
+  }
+}
+
+void BM_StepUr10eBox(benchmark::State& state) {
+  static const Scenario scenario = makeUr10eBox();
+  runScenario(state, scenario);
+}
+BENCHMARK(BM_StepUr10eBox)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+
+void BM_StepBimanualUr5(benchmark::State& state) {
+  static const Scenario scenario = makeBimanual();
+  runScenario(state, scenario);
+}
+BENCHMARK(BM_StepBimanualUr5)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,43 @@
+#pragma once
+// Offline tracking: runs the very step() the DDS node runs, at the configured loop period in simulated time,
+// on a sampled trajectory (each cycle uses the latest sample with time <= now).
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cdik/core/motion_core.hpp"
+#include "cdik/tools/trajectory_csv.hpp"
+
+namespace cdik::tools {
+
+struct TrackerOptions {
+  double settle = 2.0;                        ///< s of tracking the first samples before t = 0 (not reported)
+  std::optional<core::SceneVector> initial_q; ///< else: collision-free IK of the first samples
+  double end_time = -1.0;                     ///< s; < 0: the last sample's time
+};
+
+/// One cycle of one chain, as reported.
+struct TrackedRow {
+  double t = 0.0;
+  int chain = 0;
+  const core::StepOutput* output = nullptr;  ///< the whole cycle's output
+};
+
+struct TrackerSummary {
+  core::SceneVector initial_q;
+  std::string initial_q_origin;   ///< "given" or "collision-free IK (n starts, m solutions)"
+  double initial_min_distance = 0.0;
+  long cycles = 0;
+  long non_ok_cycles = 0;
+};
+
+/// Runs the tracking; `on_row` is called for every cycle at t >= 0 and every chain. Throws at start-up only
+/// (no start state, a chain without samples is allowed: it keeps its default posture).
+TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerConfig& config,
+                          const std::vector<PoseSample>& samples, const TrackerOptions& options,
+                          const std::function<void(const TrackedRow&)>& on_row,
+                          const std::function<void(double)>& on_progress = {});
+
+}  // namespace cdik::tools

@@ -1,0 +1,78 @@
+#include "cdik/tools/tracker.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "cdik/core/ik_search.hpp"
+
+namespace cdik::tools {
+
+TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerConfig& config,
+                          const std::vector<PoseSample>& samples, const TrackerOptions& options,
+                          const std::function<void(const TrackedRow&)>& on_row,
+                          const std::function<void(double)>& on_progress) {
+  const std::size_t chain_count = model.chains.size();
+  // Per chain, the indices of its samples in time order.
+  std::vector<std::vector<std::size_t>> by_chain(chain_count);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    for (std::size_t c = 0; c < chain_count; ++c) {
+      if (model.chains[c].name == samples[i].chain) by_chain[c].push_back(i);
+    }
+  }
+  std::array<core::ChainTarget, core::kMaxChains> first_targets{};
+  for (std::size_t c = 0; c < chain_count; ++c) {
+    if (by_chain[c].empty()) continue;
+    first_targets[c].valid = true;
+    first_targets[c].X_ST = samples[by_chain[c].front()].X_ST;
+  }
+  TrackerSummary summary;
+  if (options.initial_q) {
+    if (options.initial_q->size() != model.total_dof) {
+      throw std::invalid_argument("initial q has " + std::to_string(options.initial_q->size()) +
+                                  " values, the scene has " + std::to_string(model.total_dof) + " joints");
+    }
+    summary.initial_q = *options.initial_q;
+    summary.initial_q_origin = "given";
+  } else {
+    std::string why;
+    const auto ik = core::findCollisionFreeIk(model, config, first_targets, core::IkSearchOptions{}, why);
+    if (!ik) throw std::runtime_error("no collision-free start state for the first samples: " + why);
+    summary.initial_q = ik->q;
+    summary.initial_q_origin = "collision-free IK (" + std::to_string(ik->starts_tried) + " starts, " +
+                               std::to_string(ik->solutions_found) + " converged)";
+  }
+  core::Workspace workspace(model);
+  summary.initial_min_distance = core::sceneMinimumDistance(model, workspace, summary.initial_q, 1.0);
+
+  const double dt = config.loopPeriod();
+  double end_time = options.end_time;
+  if (end_time < 0.0) end_time = samples.empty() ? 0.0 : samples.back().t;
+  core::StepInput input;
+  input.q = summary.initial_q;
+  input.qd = core::SceneVector::Zero(model.total_dof);
+  core::StepOutput output;
+  std::vector<std::size_t> cursor(chain_count, 0);
+  const long settle_cycles = static_cast<long>(std::llround(options.settle / dt));
+  const long run_cycles = static_cast<long>(std::floor(end_time / dt + 1e-9)) + 1;
+  for (long k = -settle_cycles; k < run_cycles; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    for (std::size_t c = 0; c < chain_count; ++c) {
+      if (by_chain[c].empty()) continue;
+      // The latest sample with time <= now (the first one before it starts).
+      while (cursor[c] + 1 < by_chain[c].size() && samples[by_chain[c][cursor[c] + 1]].t <= t + 1e-12) ++cursor[c];
+      input.targets[c].valid = true;
+      input.targets[c].X_ST = samples[by_chain[c][cursor[c]]].X_ST;
+    }
+    const core::StepStatus status = core::step(model, config, workspace, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    if (k < 0) continue;
+    ++summary.cycles;
+    if (status != core::StepStatus::kOk) ++summary.non_ok_cycles;
+    for (std::size_t c = 0; c < chain_count; ++c) on_row(TrackedRow{t, static_cast<int>(c), &output});
+    if (on_progress && k % 1250 == 0) on_progress(t);
+  }
+  return summary;
+}
+
+}  // namespace cdik::tools
