@@ -38,6 +38,7 @@ debian_packages=(
   octomap-tools
   openssl
   pkg-config
+  python3-venv
 )
 
 missing=()

@@ -1,0 +1,115 @@
+// Scene files: the embedded scenes load, every field is validated with the field, value and range named,
+// and the real UR meshes from ../shared load through the same code path as the embedded ones.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "cdik/core/embedded_description.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
+
+namespace cdik::core {
+namespace {
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    const SceneFile scene = parseSceneYaml(yaml, "test.yaml", "");
+    buildScene(scene.spec);
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  return "";
+}
+
+const char* const kMinimal = R"(
+robots:
+  - name: arm
+    urdf: embedded:ur5
+    tool_link: tool0
+)";
+
+TEST(SceneFile, EmbeddedScenesLoadAndBuild) {
+  for (const std::string& name : embeddedSceneNames()) {
+    const SceneFile scene = loadSceneFile(name);
+    const SceneModel model = buildScene(scene.spec);
+    EXPECT_GT(model.total_dof, 5) << name;
+    EXPECT_FALSE(model.pairs.empty()) << name;
+    EXPECT_NO_THROW(scene.config.validate()) << name;
+  }
+  const SceneModel box = buildScene(loadSceneFile("ur10e_box").spec);
+  ASSERT_EQ(box.chains.size(), 1u);
+  EXPECT_EQ(box.chains[0].name, "arm");
+  const SceneModel bimanual = buildScene(loadSceneFile("bimanual_ur5").spec);
+  ASSERT_EQ(bimanual.chains.size(), 2u);
+  EXPECT_EQ(bimanual.chains[1].name, "right");
+}
+
+TEST(SceneFile, MinimalSceneUsesDefaults) {
+  const SceneFile scene = parseSceneYaml(kMinimal, "test.yaml", "");
+  EXPECT_DOUBLE_EQ(scene.config.clearance, ControllerConfig{}.clearance);
+  EXPECT_EQ(scene.spec.chains.at(0).tool_link, "tool0");
+}
+
+TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
+  const std::string error = errorOf(std::string(kMinimal) + "parameters:\n  clearance: -0.01\n");
+  EXPECT_NE(error.find("parameters.clearance"), std::string::npos) << error;
+  EXPECT_NE(error.find("-0.01"), std::string::npos) << error;
+  EXPECT_NE(error.find("[0, 0.5]"), std::string::npos) << error;
+  EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  horizon: 0\n").find("(0, 2]"), std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  pgs_max_iterations: 2.5\n").find("integer"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  clearence: 0.01\n").find("unknown field"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  clearance: .nan\n").find("finite"), std::string::npos);
+}
+
+TEST(SceneFile, StructuralErrorsArePrecise) {
+  EXPECT_NE(errorOf("robots: []\n").find("robots: expected a non-empty list"), std::string::npos);
+  EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur7\n    tool_link: tool0\n").find("no embedded robot 'ur7'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur5\n").find("robots[0].tool_link: is required"),
+            std::string::npos);
+  EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur5\n    tool_link: hand\n").find("tool link 'hand'"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "    base: {xyz: [0, 0]}\n").find("robots[0].base.xyz: expected 3 numbers"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "    default_posture: [0, 0, 0, 0, 0, 9]\n").find("outside its limits"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    box: [0.1, 0, 0.1]\n").find("obstacles[0].box"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    mesh: /nonexistent/m.stl\n").find("/nonexistent/m.stl"),
+            std::string::npos);
+  EXPECT_NE(errorOf("robots: {\n").find("not valid YAML"), std::string::npos);
+}
+
+TEST(SceneFile, MissingMeshIsAStartUpErrorNamingIt) {
+  SceneFile scene = parseSceneYaml(kMinimal, "test.yaml", "");
+  scene.spec.chains[0].urdf_xml = embeddedRobotUrdf("ur5", "package://no_such_package/meshes/");
+  try {
+    buildScene(scene.spec);
+    FAIL() << "expected an error";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find("package://no_such_package/meshes/"), std::string::npos) << error.what();
+  }
+}
+
+TEST(SceneFile, RealUrMeshesLoadThroughTheSamePath) {
+  const std::string shared = std::getenv("CDIK_SHARED_DIR") ? std::getenv("CDIK_SHARED_DIR") : CDIK_SHARED_DIR;
+  const std::string data = shared + "/data";
+  if (!std::filesystem::exists(data + "/ur_description/meshes/ur10e/collision/base.stl")) {
+    GTEST_SKIP() << "../shared/data/ur_description is absent: real-mesh check skipped";
+  }
+  setenv("CDIK_PACKAGE_PATH", data.c_str(), 1);
+  for (const std::string robot : {"ur10e", "ur5"}) {
+    SceneFile scene = parseSceneYaml(kMinimal, "test.yaml", "");
+    scene.spec.chains[0].urdf_xml =
+        embeddedRobotUrdf(robot, "package://ur_description/meshes/" + robot + "/collision/");
+    const SceneModel model = buildScene(scene.spec);
+    EXPECT_EQ(model.robot_bodies.size(), 7u) << robot;
+  }
+  unsetenv("CDIK_PACKAGE_PATH");
+}
+
+}  // namespace
+}  // namespace cdik::core
