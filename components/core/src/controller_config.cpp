@@ -51,7 +51,7 @@ std::vector<ParameterSpec> makeSpecs() {
            &C::baumgarte_beta),
       integer("pgs_max_iterations", 1, 10000, "Projected Gauss-Seidel iteration cap, eq. (5)",
               &C::pgs_max_iterations),
-      real("pgs_tolerance", "m/s^2", 0.0, 1.0, true, "PGS stops when no multiplier update exceeds this",
+      real("pgs_tolerance", "m/s^2", 0.0, 1.0, true, "PGS stops when the LCP residual max |min(lambda, w)| is below this",
            &C::pgs_tolerance),
       real("damping", "m", 0.0, 1.0, false, "damped least-squares factor of the Jacobian pseudo-inverse",
            &C::damping),

@@ -147,8 +147,8 @@ struct CollisionScan {
 /// Flat-on-flat and edge-on-flat contacts have no unique nearest point: GJK returns any point of the touching
 /// feature, and a single contact there lets the body pivot about it and creep into the clearance. So the
 /// feature's extent is probed by tilting body a by +-kTilt about the two axes normal to n (pivot: the nearest
-/// point) and querying again; each new nearest point, tilted back, that lies more than kMinSpacing from the
-/// others becomes one more contact of the pair, at its distance along n. Four GJK queries, only for pairs
+/// point) and querying again; of the nearest points found, tilted back, the two that span the feature best
+/// become contacts of the pair too, at their distance along n. Four GJK queries, only for pairs
 /// within clearance + detection margin. Each probe direction has its own warm-start slot (Contact::feature).
 void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transform3d& X_SA, const CollisionBody& b,
                        const fcl::Transform3d& X_SB, const Contact& primary, CollisionScan& scan) {
@@ -157,10 +157,13 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
   const Eigen::Vector3d& n = primary.normal_S;
   const Eigen::Vector3d t1 = n.unitOrthogonal();
   const Eigen::Vector3d t2 = n.cross(t1);
-  std::array<Eigen::Vector3d, kManifoldSlots> points;
+  struct Candidate {
+    int probe;
+    Eigen::Vector3d p_SoA_S;
+  };
+  std::array<Candidate, kManifoldSlots - 1> candidates;
   int count = 0;
   int probe = 0;
-  points[static_cast<std::size_t>(count++)] = primary.p_SoA_S;
   for (const Eigen::Vector3d* axis : {&t1, &t2}) {
     for (const double sign : {1.0, -1.0}) {
       ++probe;
@@ -171,19 +174,42 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
       ws.result.clear();
       fcl::distance(a.geometry.get(), tilt * X_SA, b.geometry.get(), X_SB, ws.request_fast, ws.result);
       if (!(ws.result.min_distance > 0.0)) continue;
-      const Eigen::Vector3d p_a = tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0]);
-      bool distinct = true;
-      for (int i = 0; i < count; ++i) distinct = distinct && (p_a - points[static_cast<std::size_t>(i)]).norm() > kMinSpacing;
-      if (!distinct) continue;
-      points[static_cast<std::size_t>(count++)] = p_a;
-      Contact extra = primary;
-      extra.feature = probe;
-      extra.distance = primary.distance + n.dot(p_a - primary.p_SoA_S);
-      extra.p_SoA_S = p_a;
-      extra.p_SoB_S = p_a - extra.distance * n;
-      scan.overflow = !insertContact(ws, extra) || scan.overflow;
+      candidates[static_cast<std::size_t>(count++)] = {probe, tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0])};
     }
   }
+  // Three points (the nearest one and two probes spanning the most area) support a face without making the
+  // Delassus matrix rank-deficient, which would slow PGS down; more would add nothing the solve can use.
+  auto emit = [&](const Candidate& candidate) {
+    Contact extra = primary;
+    extra.feature = candidate.probe;
+    extra.distance = primary.distance + n.dot(candidate.p_SoA_S - primary.p_SoA_S);
+    extra.p_SoA_S = candidate.p_SoA_S;
+    extra.p_SoB_S = candidate.p_SoA_S - extra.distance * n;
+    scan.overflow = !insertContact(ws, extra) || scan.overflow;
+  };
+  int first = -1;
+  double first_spacing = kMinSpacing;
+  for (int i = 0; i < count; ++i) {
+    const double spacing = (candidates[static_cast<std::size_t>(i)].p_SoA_S - primary.p_SoA_S).norm();
+    if (spacing > first_spacing) {
+      first = i;
+      first_spacing = spacing;
+    }
+  }
+  if (first < 0) return;
+  emit(candidates[static_cast<std::size_t>(first)]);
+  const Eigen::Vector3d line = (candidates[static_cast<std::size_t>(first)].p_SoA_S - primary.p_SoA_S) / first_spacing;
+  int second = -1;
+  double second_offset = kMinSpacing;
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector3d r = candidates[static_cast<std::size_t>(i)].p_SoA_S - primary.p_SoA_S;
+    const double offset = (r - r.dot(line) * line).norm();
+    if (offset > second_offset) {
+      second = i;
+      second_offset = offset;
+    }
+  }
+  if (second >= 0) emit(candidates[static_cast<std::size_t>(second)]);
 }
 
 void noteChainDistance(StepOutput& output, int chain, bool self, double distance, int pair, int body_a) {
@@ -226,7 +252,15 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
                                           : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] *
                                                             b.p_GoCenter_G);
     const double clearance = self ? config.self_clearance : config.clearance;
-    const double lower_bound = (center_a - center_b).norm() - a.bounding_radius - b.bounding_radius;
+    const fcl::Transform3d& X_SGa = ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)];
+    const fcl::Transform3d& X_SGb = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
+                                         : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
+    // Lower bound of the distance: the larger of the sphere and the capsule bounds (both enclose the shapes).
+    const double sphere_bound = (center_a - center_b).norm() - a.bounding_radius - b.bounding_radius;
+    const double capsule_bound =
+        segmentDistance(X_SGa * a.capsule.p_GoA_G, X_SGa * a.capsule.p_GoB_G, X_SGb * b.capsule.p_GoA_G,
+                        X_SGb * b.capsule.p_GoB_G) - a.capsule.radius - b.capsule.radius;
+    const double lower_bound = std::max(sphere_bound, capsule_bound);
     // A pair becomes a contact early enough for the bodies to be slowed before they reach the clearance: the
     // detection range grows by how far they can close in one horizon at their current speed bound.
     const double approach = ws.body_speed_bound[static_cast<std::size_t>(pair.body_a)] +
@@ -256,7 +290,9 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     contact.p_SoA_S = d.p_SoA_S;
     contact.p_SoB_S = d.p_SoB_S;
     scan.overflow = !insertContact(ws, contact) || scan.overflow;
-    if (!d.penetrating && d.distance <= clearance + config.detection_margin) {
+    // Manifolds for obstacle pairs only: link-link contacts are between rounded housings, where the nearest
+    // point is unique, and probing them would double the cost of a cycle.
+    if (!self && !d.penetrating && d.distance <= clearance + config.detection_margin) {
       addManifoldPoints(ws, a, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], b, X_SB, contact, scan);
     }
   }

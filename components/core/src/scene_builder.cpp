@@ -312,6 +312,7 @@ SceneModel buildScene(const SceneSpec& spec) {
       } catch (const std::exception& error) {
         throw std::runtime_error("collision shape of '" + body.name + "': " + error.what());
       }
+      body.capsule = enclosingCapsule(*body.geometry);
       model.robot_bodies.push_back(body);
     }
     model.chains.push_back(std::move(chain));
@@ -339,6 +340,7 @@ SceneModel buildScene(const SceneSpec& spec) {
     } catch (const std::exception& error) {
       throw std::runtime_error("attached shape '" + attached.name + "': " + error.what());
     }
+    body.capsule = enclosingCapsule(*body.geometry);
     model.robot_bodies.push_back(body);
   }
   for (const ObstacleSpec& obstacle : spec.obstacles) {
@@ -353,6 +355,7 @@ SceneModel buildScene(const SceneSpec& spec) {
     } catch (const std::exception& error) {
       throw std::runtime_error("obstacle '" + obstacle.name + "': " + error.what());
     }
+    body.capsule = enclosingCapsule(*body.geometry);
     model.obstacles.push_back(body);
   }
   // Pairs: every robot body against every obstacle; then link-link pairs.

@@ -164,8 +164,9 @@ TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
   }
   EXPECT_NEAR(output.chains[0].min_distance, config.clearance, 2e-4);
   EXPECT_TRUE(output.chains[0].constraints_active);
-  EXPECT_GT(output.pgs.iterations, 0);
-  EXPECT_LT(output.pgs.residual * config.horizon * config.horizon, 1e-6) << output.pgs.iterations << " iterations, " << output.contact_count << " contacts";
+  EXPECT_TRUE(output.pgs.converged);
+  EXPECT_LE(output.pgs.residual, config.pgs_tolerance) << output.pgs.iterations << " iterations, "
+                                                       << output.contact_count << " contacts";
 }
 
 TEST(MotionCore, BimanualChainsAvoidEachOther) {

@@ -22,7 +22,7 @@ struct ControllerConfig {
   double nullspace_gain = 1.0;         ///< gain of the posture attractor B (q~ - q) of eq. (7), in 1/s.
   double baumgarte_beta = 1.0;         ///< beta of eq. (2): fraction of the clearance violation removed per horizon.
   int pgs_max_iterations = 500;        ///< Projected Gauss-Seidel iteration cap for eq. (5).
-  double pgs_tolerance = 1e-6;         ///< PGS stops when the largest change of lambda*G_ii is below this, in m/s^2.
+  double pgs_tolerance = 1e-3;         ///< PGS stops when the LCP residual max|min(lambda, w)| is below this, in m/s^2.
   double damping = 0.01;               ///< damped least squares lambda of J^dagger, in m (rad for rotation rows).
   double metric_orientation_length = 2.0;  ///< length that weighs tool rotation against translation in the CDS metric, in m.
   double metric_inertia_weight = 1e-3;     ///< epsilon of the CDS metric J^T J + epsilon M, in m^2/(kg m^2).

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cdik/core/bounding_capsule.hpp"
 #include "cdik/core/limits.hpp"
 
 namespace cdik::core {
@@ -47,6 +48,7 @@ struct CollisionBody {
   std::shared_ptr<const fcl::CollisionGeometryd> geometry;
   Eigen::Vector3d p_GoCenter_G = Eigen::Vector3d::Zero(); ///< centre of a sphere enclosing the geometry
   double bounding_radius = 0.0;                           ///< radius of that sphere, m
+  Capsule capsule;                                        ///< a tighter enclosing capsule (broadphase)
 };
 
 /// A serial chain from its base link to its tool frame. Link i+1 is the child of joint i; link 0 is the base.
