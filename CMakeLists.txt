@@ -55,6 +55,7 @@ set(CDIK_VENV "${CMAKE_CURRENT_SOURCE_DIR}/.venv" CACHE PATH "Python venv with t
 add_subdirectory(components/msgs)
 add_subdirectory(components/core)
 if(CDIK_BUILD_NODE)
+  add_subdirectory(components/parameters)
   add_subdirectory(components/tools)
 endif()
 if(CDIK_BUILD_TESTS)

@@ -10,6 +10,7 @@
 #include "builtin_interfaces/msg/DurationPubSubTypes.h"
 #include "builtin_interfaces/msg/TimePubSubTypes.h"
 #include "cdik_msgs/msg/ChainStatusPubSubTypes.h"
+#include "cdik_msgs/msg/ParameterUpdateResultPubSubTypes.h"
 #include "cdik_msgs/msg/StatusPubSubTypes.h"
 #include "geometry_msgs/msg/PointPubSubTypes.h"
 #include "geometry_msgs/msg/PosePubSubTypes.h"
@@ -119,6 +120,7 @@ std::vector<RegisteredName> AllGeneratedTypes() {
 
       NameOf<cdik_msgs::msg::dds_::ChainStatus_PubSubType>("cdik_msgs::msg::dds_::ChainStatus_"),
       NameOf<cdik_msgs::msg::dds_::Status_PubSubType>("cdik_msgs::msg::dds_::Status_"),
+      NameOf<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType>("cdik_msgs::msg::dds_::ParameterUpdateResult_"),
   };
 }
 
@@ -160,7 +162,7 @@ TEST(TypeNames, ListCoversEveryIdlFile) {
   }
   EXPECT_EQ(listed_names.size(), listed.size()) << "two entries name the same type";
   EXPECT_EQ(listed_names, NamesImpliedByIdlTree());
-  EXPECT_EQ(listed.size(), 38u);  // 26 messages + 6 services x 2
+  EXPECT_EQ(listed.size(), 39u);  // 27 messages + 6 services x 2
 }
 
 }  // namespace
