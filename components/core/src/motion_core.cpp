@@ -36,8 +36,8 @@ void placeRobotBodies(const SceneModel& model, Workspace& ws, const SceneVector&
     const ChainModel& chain = model.chains[c];
     forwardKinematics(chain, q.data() + chain.dof_offset, ws.kinematics[c]);
   }
-  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
-    const CollisionBody& body = model.robot_bodies[b];
+  for (std::size_t b = 0; b < ws.robot_bodies.size(); ++b) {
+    const CollisionBody& body = ws.robot_bodies[b];
     const Eigen::Isometry3d X_SG =
         ws.kinematics[static_cast<std::size_t>(body.chain)].X_SL[static_cast<std::size_t>(body.link)] * body.X_LG;
     ws.X_S_robot_geometry[b] = X_SG;
@@ -49,8 +49,8 @@ void placeRobotBodies(const SceneModel& model, Workspace& ws, const SceneVector&
 /// sum over the joints that move the body of |qd_j| times the farthest reach of the body from joint j's axis
 /// origin (centre distance + bounding radius).
 void boundBodySpeeds(const SceneModel& model, Workspace& ws, const SceneVector& qd, const SceneVector& qd_desired) {
-  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
-    const CollisionBody& body = model.robot_bodies[b];
+  for (std::size_t b = 0; b < ws.robot_bodies.size(); ++b) {
+    const CollisionBody& body = ws.robot_bodies[b];
     const ChainModel& chain = model.chains[static_cast<std::size_t>(body.chain)];
     const ChainKinematics& kinematics = ws.kinematics[static_cast<std::size_t>(body.chain)];
     double bound = 0.0;
@@ -243,10 +243,12 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
   }
   for (std::size_t p = 0; p < model.pairs.size(); ++p) {
     const CollisionPair& pair = model.pairs[p];
-    const CollisionBody& a = model.robot_bodies[static_cast<std::size_t>(pair.body_a)];
+    const CollisionBody& a = ws.robot_bodies[static_cast<std::size_t>(pair.body_a)];
     const bool self = pair.kind == PairKind::kSelf;
-    const CollisionBody& b = self ? model.robot_bodies[static_cast<std::size_t>(pair.body_b)]
+    const CollisionBody& b = self ? ws.robot_bodies[static_cast<std::size_t>(pair.body_b)]
                                   : model.obstacles[static_cast<std::size_t>(pair.body_b)];
+    if (!a.geometry || !b.geometry) continue;  // an empty attachment slot
+    if (self && a.chain == b.chain && std::abs(a.link - b.link) <= 1) continue;  // adjacent (attachments move)
     const Eigen::Vector3d& center_a = ws.p_S_robot_center[static_cast<std::size_t>(pair.body_a)];
     const Eigen::Vector3d center_b = self ? ws.p_S_robot_center[static_cast<std::size_t>(pair.body_b)]
                                           : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] *
@@ -299,8 +301,9 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
   if (dynamic_obstacles != nullptr) {
     constexpr int kMaxHitsPerBody = 4;
     std::array<ObstacleHit, kMaxHitsPerBody> hits;
-    for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
-      const CollisionBody& body = model.robot_bodies[b];
+    for (std::size_t b = 0; b < ws.robot_bodies.size(); ++b) {
+      const CollisionBody& body = ws.robot_bodies[b];
+      if (!body.geometry) continue;  // an empty attachment slot
       double nearest = std::numeric_limits<double>::infinity();
       const int count = dynamic_obstacles->closestObstacles(
           *body.geometry, ws.X_S_robot_geometry[b], ws.p_S_robot_center[b], body.bounding_radius,
@@ -394,7 +397,7 @@ bool factorMetric(const ChainModel& chain, const ControllerConfig& config, Works
 /// Adds sign * n^T J_p(point) of a contact to row `row` of J_N.
 void addContactRow(const SceneModel& model, Workspace& ws, int row, int body, const Eigen::Vector3d& point,
                    const Eigen::Vector3d& normal, double sign, PointJacobian& Jv) {
-  const CollisionBody& b = model.robot_bodies[static_cast<std::size_t>(body)];
+  const CollisionBody& b = ws.robot_bodies[static_cast<std::size_t>(body)];
   const ChainModel& chain = model.chains[static_cast<std::size_t>(b.chain)];
   pointJacobian(chain, ws.kinematics[static_cast<std::size_t>(b.chain)], b.link, point, Jv);
   for (int i = 0; i < chain.dof(); ++i) ws.J_N(row, chain.dof_offset + i) += sign * normal.dot(Jv.col(i));
@@ -564,7 +567,8 @@ const char* toString(StepStatus status) {
 }
 
 Workspace::Workspace(const SceneModel& model)
-    : X_S_robot_geometry(model.robot_bodies.size()),
+    : robot_bodies(model.robot_bodies),
+      X_S_robot_geometry(model.robot_bodies.size()),
       X_S_obstacle_geometry(model.obstacles.size()),
       p_S_robot_center(model.robot_bodies.size()),
       body_speed_bound(model.robot_bodies.size(), 0.0),
@@ -587,6 +591,27 @@ Workspace::Workspace(const SceneModel& model)
   eta.setZero(kMaxContacts);
   lambda.setZero(kMaxContacts);
   mu.setZero(kMaxContacts);
+}
+
+bool attachShape(const SceneModel& model, Workspace& workspace, const std::string& chain_name, int slot, int link,
+                 const Eigen::Isometry3d& X_LG, std::shared_ptr<const fcl::CollisionGeometryd> geometry) {
+  const ChainModel* chain = model.findChain(chain_name);
+  if (chain == nullptr || link < 0 || link > chain->dof() || slot < 0) return false;
+  const std::string slot_name = chain_name + "/slot" + std::to_string(slot);
+  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
+    if (model.robot_bodies[b].name != slot_name) continue;
+    CollisionBody& body = workspace.robot_bodies[b];
+    body.link = link;
+    body.X_LG = X_LG;
+    if (geometry) {
+      body.capsule = enclosingCapsule(*geometry);
+      body.p_GoCenter_G = 0.5 * (body.capsule.p_GoA_G + body.capsule.p_GoB_G);
+      body.bounding_radius = 0.5 * (body.capsule.p_GoB_G - body.capsule.p_GoA_G).norm() + body.capsule.radius;
+    }
+    body.geometry = std::move(geometry);
+    return true;
+  }
+  return false;
 }
 
 double sceneMinimumDistance(const SceneModel& model, Workspace& workspace, const SceneVector& q, double range,

@@ -343,6 +343,19 @@ SceneModel buildScene(const SceneSpec& spec) {
     body.capsule = enclosingCapsule(*body.geometry);
     model.robot_bodies.push_back(body);
   }
+  // Empty attachment slots: their pairs exist from the start, so attaching at run time adds no allocation.
+  if (spec.attachment_slots < 0 || spec.attachment_slots > 8) {
+    throw std::invalid_argument("attachment_slots = " + std::to_string(spec.attachment_slots) + " is outside [0, 8]");
+  }
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    for (int slot = 0; slot < spec.attachment_slots; ++slot) {
+      CollisionBody body;
+      body.name = model.chains[c].name + "/slot" + std::to_string(slot);
+      body.chain = static_cast<int>(c);
+      body.link = model.chains[c].dof();
+      model.robot_bodies.push_back(body);
+    }
+  }
   for (const ObstacleSpec& obstacle : spec.obstacles) {
     if (!names.insert(obstacle.name).second || obstacle.name.empty()) {
       throw std::invalid_argument("obstacle name '" + obstacle.name + "' is empty or repeats a name");
@@ -369,8 +382,9 @@ SceneModel buildScene(const SceneSpec& spec) {
     for (std::size_t b = a + 1; b < model.robot_bodies.size(); ++b) {
       const CollisionBody& A = model.robot_bodies[a];
       const CollisionBody& B = model.robot_bodies[b];
+      const bool slot = !A.geometry || !B.geometry;  // an attachment slot may move to any link: pair it always
       if (A.chain == B.chain) {
-        if (!spec.self_collision || std::abs(A.link - B.link) <= 1) continue;  // adjacent links touch by design
+        if (!spec.self_collision || (!slot && std::abs(A.link - B.link) <= 1)) continue;  // adjacent links touch
       } else if (!spec.chain_collision) {
         continue;
       }

@@ -208,7 +208,7 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
   scene.source = source;
   const Fields fields(root, "", source,
                       {"scene_frame", "fixed_frames", "robots", "obstacles", "attached", "allowed_collisions",
-                       "self_collision", "chain_collision", "parameters"});
+                       "self_collision", "chain_collision", "attachment_slots", "parameters"});
   scene.scene_frame = fields.text("scene_frame", "world");
   if (fields.has("fixed_frames")) {
     const YAML::Node frames = fields.node("fixed_frames");
@@ -267,6 +267,7 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
   }
   scene.spec.self_collision = fields.flag("self_collision", true);
   scene.spec.chain_collision = fields.flag("chain_collision", true);
+  scene.spec.attachment_slots = static_cast<int>(fields.number("attachment_slots", scene.spec.attachment_slots, 0, 8));
   if (fields.has("parameters")) {
     std::set<std::string> known;
     for (const ParameterSpec& spec : controllerParameterSpecs()) known.insert(spec.name);

@@ -2,6 +2,8 @@
 // towards random targets, hold behaviour, bad input, and the pieces of step()'s report.
 #include <gtest/gtest.h>
 
+#include <fcl/geometry/shape/box.h>
+
 #include <random>
 
 #include "cdik/core/ik_search.hpp"
@@ -167,6 +169,53 @@ TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
   EXPECT_TRUE(output.pgs.converged);
   EXPECT_LE(output.pgs.residual, config.pgs_tolerance) << output.pgs.iterations << " iterations, "
                                                        << output.contact_count << " contacts";
+}
+
+TEST(MotionCore, RuntimeAttachedShapesAreAvoidedAndCanBeRemoved) {
+  const Fixture f = load("ur10e_box");
+  ControllerConfig config = f.scene.config;
+  config.clearance = 0.01;
+  // The tool presses on the box's front face; then a 10 cm long grasped block is attached ahead of the flange.
+  ChainTarget target;
+  target.valid = true;
+  target.X_ST.translation() = Eigen::Vector3d(0.0, -0.68, 0.0);  // on the front face
+  target.X_ST.linear() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  std::array<ChainTarget, kMaxChains> targets{};
+  targets[0] = target;
+  std::string why;
+  const auto start = findCollisionFreeIk(f.model, config, targets, {}, why);
+  ASSERT_TRUE(start) << why;
+  targets[0].X_ST.translation().y() = -0.70;  // then 2 cm inside it: the tool presses on the face
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = start->q;
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  input.targets = targets;
+  auto run = [&](int cycles) {
+    for (int k = 0; k < cycles; ++k) {
+      step(f.model, config, ws, input, output);
+      input.q = output.q_command;
+      input.qd = output.qd_command;
+    }
+  };
+  run(300);
+  const double flange_y = output.X_ST_command[0].translation().y();
+  EXPECT_NEAR(flange_y, -0.68 + 0.01, 5e-4);
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();
+  X_LG.translation() = Eigen::Vector3d(0.0, 0.0, 0.05);  // along tool0's z (into the box), wrist_3 frame = tool0 here
+  const int tool_link = f.model.chains[0].dof();
+  ASSERT_TRUE(attachShape(f.model, ws, "arm", 0, tool_link, f.model.chains[0].X_LT * X_LG,
+                          std::make_shared<fcl::Boxd>(0.04, 0.04, 0.10)));
+  EXPECT_FALSE(attachShape(f.model, ws, "arm", 7, tool_link, X_LG, nullptr));
+  EXPECT_FALSE(attachShape(f.model, ws, "leg", 0, tool_link, X_LG, nullptr));
+  run(400);
+  // The block's far end is now what keeps the clearance: the flange backs off by its length.
+  EXPECT_NEAR(output.X_ST_command[0].translation().y(), -0.68 + 0.01 + 0.10, 1e-3);
+  EXPECT_GE(output.chains[0].min_distance, config.clearance - 5e-4);
+  ASSERT_TRUE(attachShape(f.model, ws, "arm", 0, tool_link, Eigen::Isometry3d::Identity(), nullptr));
+  run(400);
+  EXPECT_NEAR(output.X_ST_command[0].translation().y(), flange_y, 5e-4);
 }
 
 TEST(MotionCore, BimanualChainsAvoidEachOther) {

@@ -106,7 +106,7 @@ TEST(SceneFile, RealUrMeshesLoadThroughTheSamePath) {
     scene.spec.chains[0].urdf_xml =
         embeddedRobotUrdf(robot, "package://ur_description/meshes/" + robot + "/collision/");
     const SceneModel model = buildScene(scene.spec);
-    EXPECT_EQ(model.robot_bodies.size(), 7u) << robot;
+    EXPECT_EQ(model.robot_bodies.size(), 7u + 2u) << robot;  // 7 links + 2 attachment slots
   }
   unsetenv("CDIK_PACKAGE_PATH");
 }

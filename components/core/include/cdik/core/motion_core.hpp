@@ -17,6 +17,8 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "cdik/core/controller_config.hpp"
@@ -104,6 +106,9 @@ class Workspace {
  public:
   explicit Workspace(const SceneModel& model);
 
+  /// The live robot bodies: the model's, plus what attachShape() put into the attachment slots.
+  std::vector<CollisionBody> robot_bodies;
+
   // Everything below is step()'s scratch; public so tests can inspect the last cycle.
   std::array<ChainKinematics, kMaxChains> kinematics;
   std::vector<fcl::Transform3d> X_S_robot_geometry;  ///< per robot body
@@ -134,6 +139,13 @@ class Workspace {
 /// One cycle. Never throws. `output` is fully written on return.
 StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspace& workspace,
                 const StepInput& input, StepOutput& output) noexcept;
+
+/// Runtime-attached shapes (a grasped object, a gripper): puts `geometry` (convex, in its frame G) at X_LG on
+/// link `link` of chain `chain` in attachment slot `slot` (SceneSpec::attachment_slots per chain), or empties the
+/// slot when `geometry` is null. Call between cycles, from the thread that calls step() (not in it: it may
+/// allocate, and the slot's previous geometry is released here). Returns false for an unknown chain, link or slot.
+bool attachShape(const SceneModel& model, Workspace& workspace, const std::string& chain, int slot, int link,
+                 const Eigen::Isometry3d& X_LG, std::shared_ptr<const fcl::CollisionGeometryd> geometry);
 
 /// Distance report of the scene at joint positions q without running the controller (for tests, tools and
 /// the start-up search): fills workspace.contacts with every pair within `range` and returns the smallest

@@ -60,6 +60,7 @@ struct SceneSpec {
   std::vector<std::pair<std::string, std::string>> allowed_collisions;
   bool self_collision = true;   ///< link-link pairs inside a chain (adjacent links are always skipped)
   bool chain_collision = true;  ///< pairs between chains
+  int attachment_slots = 2;     ///< empty slots per chain for shapes attached at run time (attachShape())
 };
 
 SceneModel buildScene(const SceneSpec& spec);
