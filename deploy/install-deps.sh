@@ -11,6 +11,7 @@ venv="${CDIK_VENV:-$root/.venv}"
 # The one list of Debian packages. Keep it sorted.
 debian_packages=(
   build-essential
+  clang
   clang-format
   clang-tidy
   cmake
@@ -22,6 +23,7 @@ debian_packages=(
   libassimp-dev
   libbenchmark-dev
   libccd-dev
+  libclang-rt-14-dev
   libcli11-dev
   libeigen3-dev
   libfastcdr-dev

@@ -208,7 +208,7 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
   scene.source = source;
   const Fields fields(root, "", source,
                       {"scene_frame", "fixed_frames", "robots", "obstacles", "attached", "allowed_collisions",
-                       "self_collision", "chain_collision", "attachment_slots", "parameters"});
+                       "self_collision", "chain_collision", "attachment_slots", "parameters", "octomaps"});
   scene.scene_frame = fields.text("scene_frame", "world");
   if (fields.has("fixed_frames")) {
     const YAML::Node frames = fields.node("fixed_frames");

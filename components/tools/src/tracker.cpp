@@ -50,6 +50,7 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
   core::StepInput input;
   input.q = summary.initial_q;
   input.qd = core::SceneVector::Zero(model.total_dof);
+  input.dynamic_obstacles = options.dynamic_obstacles;
   core::StepOutput output;
   std::vector<std::size_t> cursor(chain_count, 0);
   const long settle_cycles = static_cast<long>(std::llround(options.settle / dt));

@@ -16,6 +16,7 @@ struct TrackerOptions {
   double settle = 2.0;                        ///< s of tracking the first samples before t = 0 (not reported)
   std::optional<core::SceneVector> initial_q; ///< else: collision-free IK of the first samples
   double end_time = -1.0;                     ///< s; < 0: the last sample's time
+  const core::DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
 };
 
 /// One cycle of one chain, as reported.
