@@ -72,4 +72,3 @@ write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/cdikConfigVersion.
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/cdikConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/cdikConfigVersion.cmake"
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cdik)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cdik/idl)
-install(DIRECTORY qos/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cdik/qos)
