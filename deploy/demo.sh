@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, then runs cdik on the embedded default scene (ur10e_box):
-# the paper's obstacle circumnavigation tracked offline by the real-time step() (Table I figures).
+# the paper's obstacle circumnavigation tracked offline by the real-time step() (Table I figures), then live:
+# the DDS node with the scripted operator and the command listener as separate processes, and their summary
+# (cycles, deadline misses, tracking error, minimum distance).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/deploy/install-deps.sh"
@@ -10,3 +12,45 @@ out_dir="${CDIK_OUT_DIR:-$build_dir/demo}"
 mkdir -p "$out_dir"
 echo "=== Table I on ur10e_box (reference, tracked CSVs in $out_dir)"
 "$build_dir/components/tools/cdik-table1" --clearances 5,10,15 --out-dir "$out_dir"
+
+# The DDS node on the same scene, live: cdik_node, the scripted operator (the circumnavigation at 125 Hz) and
+# the command listener as three separate processes on a domain of their own, for about 10 s.
+echo
+echo "=== The cdik DDS node on ur10e_box: node + scripted operator + listener (separate processes, ~10 s)"
+node_dir="$build_dir/components/node"
+domain=$((100 + $$ % 100))
+node_pid=""
+operator_pid=""
+listener_pid=""
+stop_demo_processes() {
+  for pid in $operator_pid $listener_pid $node_pid; do
+    if kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null || true; fi
+  done
+  for pid in $operator_pid $listener_pid $node_pid; do wait "$pid" 2>/dev/null || true; done
+}
+trap stop_demo_processes EXIT
+"$node_dir/cdik_node" --domain "$domain" >"$out_dir/node.log" 2>&1 &
+node_pid=$!
+"$node_dir/cdik-listener" --domain "$domain" --duration 10 --csv "$out_dir/commands.csv" \
+  --summary-json "$out_dir/listener.json" >"$out_dir/listener.txt" 2>&1 &
+listener_pid=$!
+"$node_dir/cdik-operator" --domain "$domain" --duration 11 >"$out_dir/operator.txt" 2>&1 &
+operator_pid=$!
+listener_status=0
+wait "$listener_pid" || listener_status=$?
+listener_pid=""
+wait "$operator_pid" || true
+operator_pid=""
+kill -INT "$node_pid"
+node_status=0
+wait "$node_pid" || node_status=$?
+node_pid=""
+trap - EXIT
+cat "$out_dir/operator.txt"
+cat "$out_dir/listener.txt"
+echo "  (node log: $out_dir/node.log; commands: $out_dir/commands.csv; summary: $out_dir/listener.json)"
+if [[ $listener_status -ne 0 || $node_status -ne 0 ]]; then
+  echo "demo: the listener exited with $listener_status, the node with $node_status" >&2
+  tail -20 "$out_dir/node.log" >&2
+  exit 1
+fi

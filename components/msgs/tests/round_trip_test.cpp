@@ -215,6 +215,11 @@ TEST(RoundTrip, CdikStatus) {
   left.contact_count(3);
   left.pgs_iterations(17);
   left.pgs_residual(1.5e-7);
+  left.min_self_distance(0.21);
+  left.closest_self_pair("left/wrist_3_link - right/wrist_3_link");
+  left.target_valid(true);
+  left.position_error_m(0.0012);
+  left.orientation_error_rad(0.004);
   cdik_msgs::msg::dds_::ChainStatus_ right;
   right.chain("right_arm");
   right.min_distance(0.75);
@@ -230,6 +235,13 @@ TEST(RoundTrip, CdikStatus) {
   status.map_age_s(0.8);
   status.last_rejected_input("target_pose");
   status.last_rejection_reason("frame_id 'odom' is not the base frame");
+  status.command_deadline_miss_count(1);
+  status.rejected_input_count(9);
+  status.wakeup_jitter_p99_us(61.5);
+  status.wakeup_jitter_max_us(950.0);
+  status.publish_time_us(88.0);
+  status.step_status("ok");
+  status.hold_reason("no operator pose for 12 ms");
 
   const auto decoded = RoundTrip<cdik_msgs::msg::dds_::Status_PubSubType>(status);
   EXPECT_EQ(decoded.state(), 2);
@@ -238,16 +250,21 @@ TEST(RoundTrip, CdikStatus) {
   EXPECT_EQ(decoded.chains()[0].pgs_iterations(), 17u);
   EXPECT_EQ(decoded.cycle_count(), 123'456'789'012ULL);
   EXPECT_EQ(decoded.last_rejection_reason(), "frame_id 'odom' is not the base frame");
+  EXPECT_EQ(decoded.chains()[0].closest_self_pair(), "left/wrist_3_link - right/wrist_3_link");
+  EXPECT_TRUE(decoded.chains()[0].target_valid());
+  EXPECT_FALSE(decoded.chains()[1].target_valid());
+  EXPECT_EQ(decoded.rejected_input_count(), 9u);
+  EXPECT_EQ(decoded.hold_reason(), "no operator pose for 12 ms");
   EXPECT_TRUE(decoded == status);
 }
 
 // The equality the tests above rely on must see a difference in the last field of the largest type.
 TEST(RoundTrip, GeneratedEqualityNoticesTheLastField) {
   cdik_msgs::msg::dds_::Status_ status;
-  status.last_rejection_reason("a");
+  status.hold_reason("a");
   cdik_msgs::msg::dds_::Status_ other = status;
   EXPECT_TRUE(other == status);
-  other.last_rejection_reason("b");
+  other.hold_reason("b");
   EXPECT_FALSE(other == status);
 }
 

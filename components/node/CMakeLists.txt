@@ -1,0 +1,61 @@
+# cdik node: the Fast DDS participant around the motion core (topics, QoS profiles, the 125 Hz loop, safety
+# behaviours), plus the scripted operator, the command listener and the latency benchmark.
+
+add_library(cdik_node_lib STATIC
+  src/command_writer.cpp
+  src/config_mailbox.cpp
+  src/control_loop.cpp
+  src/dds_support.cpp
+  src/input_intake.cpp
+  src/input_rejections.cpp
+  src/joint_naming.cpp
+  src/logging.cpp
+  src/loop_wakeup.cpp
+  src/node.cpp
+  src/node_config.cpp
+  src/obstacle_seam.cpp
+  src/pose_validation.cpp
+  src/realtime_setup.cpp
+  src/startup_state.cpp
+  src/status_publisher.cpp)
+cdik_strict_warnings(cdik_node_lib)
+target_include_directories(cdik_node_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(cdik_node_lib
+  PUBLIC cdik_core cdik_msgs fastrtps fastcdr spdlog::spdlog Threads::Threads
+  PRIVATE yaml-cpp)
+# Where the QoS profiles are found when the config does not name a file (see dds_support.hpp).
+target_compile_definitions(cdik_node_lib PRIVATE
+  CDIK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/qos/cdik_qos.xml"
+  CDIK_INSTALL_QOS_FILE="${CMAKE_INSTALL_FULL_DATADIR}/cdik/qos/cdik_qos.xml")
+
+add_executable(cdik_node apps/cdik_node.cpp)
+cdik_strict_warnings(cdik_node)
+target_link_libraries(cdik_node PRIVATE cdik_node_lib CLI11::CLI11)
+
+# The operator, the listener and the benchmark share the argument and DDS plumbing of apps/app_support.
+add_library(cdik_node_app_support STATIC apps/app_support.cpp)
+cdik_strict_warnings(cdik_node_app_support)
+target_link_libraries(cdik_node_app_support PUBLIC cdik_node_lib CLI11::CLI11)
+
+add_executable(cdik-operator apps/cdik_operator.cpp)
+cdik_strict_warnings(cdik-operator)
+target_link_libraries(cdik-operator PRIVATE cdik_node_app_support cdik_tools CLI11::CLI11)
+
+add_executable(cdik-listener apps/cdik_listener.cpp)
+cdik_strict_warnings(cdik-listener)
+target_link_libraries(cdik-listener PRIVATE cdik_node_app_support CLI11::CLI11)
+
+add_executable(cdik-latency-bench apps/cdik_latency_bench.cpp)
+cdik_strict_warnings(cdik-latency-bench)
+target_link_libraries(cdik-latency-bench PRIVATE cdik_node_app_support cdik_tools CLI11::CLI11)
+# The benchmark starts the node from the same build (or install) folder.
+target_compile_definitions(cdik-latency-bench PRIVATE CDIK_NODE_EXE="$<TARGET_FILE:cdik_node>")
+add_dependencies(cdik-latency-bench cdik_node)
+
+install(TARGETS cdik_node cdik-operator cdik-listener cdik-latency-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The QoS profiles the node and the tools load (CDIK_INSTALL_QOS_FILE above points here).
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/qos/" DESTINATION ${CMAKE_INSTALL_DATADIR}/cdik/qos)
+
+if(CDIK_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,97 @@
+// cdik_node: the cdik DDS node. `cdik_node --config deploy/cdik.yaml`; without --config it runs the embedded
+// ur10e_box scene on the default topics. SIGINT / SIGTERM: final zero-velocity command, final status, clean
+// DDS teardown, exit 0. Exit codes: 0 ok, 1 runtime failure (DDS, real-time set-up), 2 configuration error.
+#include <semaphore.h>
+#include <signal.h>
+
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <iostream>
+
+#include "cdik/node/logging.hpp"
+#include "cdik/node/node.hpp"
+#include "cdik/node/node_config.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop_requested{false};
+sem_t g_stop_semaphore;
+
+extern "C" void onStopSignal(int) {
+  // Only async-signal-safe calls here: an atomic store and sem_post.
+  g_stop_requested.store(true);
+  sem_post(&g_stop_semaphore);
+}
+
+void installSignalHandlers() {
+  struct sigaction action {};
+  action.sa_handler = onStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"cdik node: operator poses in, collision-safe joint commands out, over Fast DDS"};
+  std::string config_path;
+  int domain_override = -1;
+  std::string log_level;
+  bool check_only = false;
+  app.add_option("--config", config_path, "node configuration YAML (deploy/cdik.yaml documents every field)");
+  app.add_option("--domain", domain_override, "DDS domain id, overriding dds.domain_id")->check(CLI::Range(0, 232));
+  app.add_option("--log-level", log_level, "overrides logging.level")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.add_flag("--check-config", check_only, "validate the config (and the scene) and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  cdik::node::NodeConfig config;
+  try {
+    config = config_path.empty() ? cdik::node::defaultNodeConfig() : cdik::node::loadNodeConfig(config_path);
+  } catch (const cdik::node::NodeConfigError& error) {
+    std::fprintf(stderr, "cdik_node: configuration error: %s\n", error.what());
+    return 2;
+  }
+  if (domain_override >= 0) config.dds.domain_id = domain_override;
+  if (!log_level.empty()) config.logging.level = log_level;
+
+  cdik::node::setupAsyncLogging(config.node.name, config.logging.level);
+  sem_init(&g_stop_semaphore, 0, 0);
+  installSignalHandlers();
+
+  int exit_code = 0;
+  try {
+    cdik::node::NodeOptions options;
+    options.config = config;
+    // Obstacle ingestion plugs in here when components/obstacles lands:
+    //   options.obstacle_pipeline = cdik::obstacles::makeNodePipeline;  (an ObstaclePipelineFactory)
+    cdik::node::CdikNode node(std::move(options));
+    if (check_only) {
+      spdlog::info("configuration ok");
+    } else if (node.start(g_stop_requested)) {
+      spdlog::info("running; SIGINT or SIGTERM stops");
+      while (!g_stop_requested.load()) {
+        if (sem_wait(&g_stop_semaphore) != 0 && errno != EINTR) break;
+      }
+      spdlog::info("stop requested");
+    } else {
+      spdlog::info("stop requested during start-up");
+    }
+    node.stop();
+  } catch (const cdik::node::NodeConfigError& error) {
+    spdlog::critical("configuration error: {}", error.what());
+    std::fprintf(stderr, "cdik_node: configuration error: %s\n", error.what());
+    exit_code = 2;
+  } catch (const std::exception& error) {
+    spdlog::critical("{}", error.what());
+    std::fprintf(stderr, "cdik_node: %s\n", error.what());
+    exit_code = 1;
+  }
+  cdik::node::shutdownLogging();
+  return exit_code;
+}

@@ -1,0 +1,206 @@
+#pragma once
+// The real-time loop: one motion-core step() per cycle at the loop period (absolute-time clock_nanosleep),
+// or on each arriving operator pose with the timer as watchdog. Each cycle: adopt a new controller config,
+// take the latest targets / joint state / obstacle snapshot from their wait-free slots, decide hold, step,
+// write the joint command, and leave a snapshot, events and a timing record for the status thread.
+// Nothing in a cycle allocates, locks, logs or throws (tests/control_loop_allocation_test.cpp checks it);
+// the command write goes through CommandSink (the DDS writer, command_writer.hpp).
+//
+// Safety: a chain whose newest pose is older than hold_timeout gets no target (it decelerates to rest);
+// with no fresh pose on any chain, stale joint states or (on_stale: hold) a stale map the whole scene holds
+// (StepInput::hold: the core decelerates every chain, still collision-safe) until fresh inputs arrive.
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+
+#include "cdik/core/motion_core.hpp"
+#include "cdik/node/config_mailbox.hpp"
+#include "cdik/node/event_ring.hpp"
+#include "cdik/node/latency_histogram.hpp"
+#include "cdik/node/latest_value_slot.hpp"
+#include "cdik/node/loop_wakeup.hpp"
+#include "cdik/node/node_config.hpp"
+#include "cdik/node/obstacle_seam.hpp"
+
+namespace cdik::node {
+
+/// cdik_msgs/Status state values.
+enum class NodeState : std::uint8_t { kStarting = 0, kTracking = 1, kHolding = 2, kFault = 3, kStopped = 4 };
+const char* toString(NodeState state);
+
+enum class HoldReason : std::uint8_t { kNone = 0, kNoPoseYet, kPoseTimeout, kJointStatesStale, kMapStale };
+const char* toString(HoldReason reason);
+
+/// An accepted operator target, as the pose intake leaves it for the loop.
+struct TargetSample {
+  Eigen::Isometry3d X_ST = Eigen::Isometry3d::Identity();  ///< tool target in the scene frame
+  std::int64_t received_ns = 0;                            ///< monotonic ns when the intake accepted it
+  std::int64_t stamp_ns = 0;                               ///< its header.stamp, realtime ns
+  std::uint64_t sequence = 0;                              ///< accepted poses of this chain so far
+};
+
+/// The measured state, assembled by the joint-state intake (names matched to scene joints).
+struct JointStateSample {
+  core::SceneVector q;   ///< rad (m)
+  core::SceneVector qd;  ///< rad/s (m/s); valid when has_velocity
+  bool has_velocity = false;
+  bool complete = false;              ///< every scene joint has been received at least once
+  std::int64_t oldest_update_ns = 0;  ///< monotonic ns of the least recently updated joint
+};
+
+/// Where the loop's inputs arrive. Owned by the node; intakes publish, the loop is the one consumer.
+struct LoopInputs {
+  std::array<SharedLatestValueSlot<TargetSample>, core::kMaxChains> targets;
+  SharedLatestValueSlot<JointStateSample> joint_state;
+  LoopWakeup wakeup;  ///< notified on every accepted pose (used by loop.trigger: pose)
+};
+
+/// The loop's output port. Implementations must not throw, and should not allocate or block.
+class CommandSink {
+ public:
+  virtual ~CommandSink() = default;
+  /// q in rad (m), qd in rad/s (m/s), scene joint order. False when the write failed.
+  virtual bool publishCommand(const core::SceneVector& q, const core::SceneVector& qd,
+                              std::int64_t stamp_realtime_ns) noexcept = 0;
+};
+
+struct ChainSnapshot {
+  core::ChainReport report;
+  bool target_valid = false;
+  double position_error_m = 0.0;       ///< |p_target - p_tool(q_command)|, scene frame
+  double orientation_error_rad = 0.0;  ///< angle of R_target^T R_tool(q_command)
+};
+
+/// What the status thread reads about the last cycle.
+struct LoopSnapshot {
+  NodeState state = NodeState::kStarting;
+  HoldReason hold_reason = HoldReason::kNoPoseYet;
+  core::StepStatus step_status = core::StepStatus::kOk;
+  std::uint64_t cycle = 0;
+  std::uint64_t overruns = 0;          ///< cycles longer (wall time) than the period
+  std::uint64_t compute_overruns = 0;  ///< of those, cycles whose CPU time alone exceeded the period (cdik's own)
+  std::uint64_t late_wakeups = 0;      ///< timer / watchdog wake-ups later than the late-wake-up threshold
+  std::uint64_t skipped_periods = 0;   ///< timer periods skipped after an overrun or a stall
+  std::uint64_t publish_failures = 0;
+  double ik_time_us = 0.0;
+  double cds_time_us = 0.0;
+  double step_time_us = 0.0;
+  double cycle_time_us = 0.0;    ///< wake-up to end of the command write
+  double publish_time_us = 0.0;  ///< the command write alone
+  int pgs_iterations = 0;
+  double pgs_residual = 0.0;
+  int chain_count = 0;
+  std::array<ChainSnapshot, core::kMaxChains> chains{};
+  double map_age_s = -1.0;      ///< -1: no map in use
+  double hold_timeout_s = 0.0;  ///< the hold_timeout in force (for the hold reason text)
+  std::int64_t time_realtime_ns = 0;
+};
+
+struct LoopEvent {
+  enum class Kind : std::uint8_t { kStarted, kStateChange, kOverrun, kLateWakeup, kStepStatusChange, kConfigAdopted };
+  Kind kind = Kind::kStarted;
+  std::uint64_t cycle = 0;
+  std::uint8_t from = 0;  ///< state / step status before (kStateChange, kStepStatusChange)
+  std::uint8_t to = 0;
+  std::uint8_t hold_reason = 0;
+  double compute_us = 0.0;   ///< kOverrun: the cycle's wall time
+  double cpu_us = 0.0;       ///< kOverrun: the cycle's CPU time (wall >> CPU: preempted or blocked)
+  double lateness_us = 0.0;  ///< kLateWakeup / kOverrun: how late the cycle woke
+};
+
+/// One cycle of the timing log.
+struct TimingRecord {
+  std::uint64_t cycle = 0;
+  std::int64_t wake_ns = 0;  ///< monotonic
+  double lateness_us = 0.0;  ///< wake-up - scheduled (timer), - pose arrival (pose), - deadline (watchdog)
+  double step_us = 0.0;
+  double publish_us = 0.0;
+  double cycle_us = 0.0;
+  double cpu_us = 0.0;       ///< CPU time of the cycle (CLOCK_THREAD_CPUTIME_ID)
+  std::uint8_t trigger = 0;  ///< CycleTrigger
+  std::uint8_t state = 0;
+  std::uint8_t step_status = 0;
+};
+
+enum class CycleTrigger : std::uint8_t { kTimer = 0, kPose = 1, kWatchdog = 2 };
+
+class ControlLoop {
+ public:
+  struct Settings {
+    LoopTrigger trigger = LoopTrigger::kTimer;
+    StateSource state_source = StateSource::kInternal;
+    double state_timeout_s = 0.1;
+    StaleMapPolicy on_stale = StaleMapPolicy::kKeep;
+    CommandStamp command_stamp = CommandStamp::kCycle;
+    double deadline_allowance_s = 0.004;     ///< the pose watchdog fires one period + this after the last cycle
+    double late_wakeup_threshold_s = 0.001;  ///< a wake-up later than this is logged as a host stall
+  };
+
+  ControlLoop(const core::SceneModel& model, const Settings& settings, ConfigMailbox& config, LoopInputs& inputs,
+              ObstacleProvider& obstacles, CommandSink& commands, const core::SceneVector& q_start);
+
+  /// The loop thread's body: cycles until `stop` (then wake it with requestWake()), then writes the final
+  /// zero-velocity command at the last commanded position and leaves a STOPPED snapshot.
+  void run(const std::atomic<bool>& stop) noexcept;
+
+  /// Makes a pose-triggered loop re-check `stop` now.
+  void requestWake() noexcept { inputs_.wakeup.notify(); }
+
+  /// One cycle at monotonic time `now_ns`; `scheduled_ns` is when it should have started (0: a pose trigger,
+  /// measured from the pose's arrival). Public for tests; run() calls it.
+  void runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64_t scheduled_ns) noexcept;
+
+  /// The last command again with zero velocity.
+  void publishFinalCommand() noexcept;
+
+  LatestValueSlot<LoopSnapshot>& snapshots() noexcept { return snapshots_; }
+  EventRing<LoopEvent, 256>& events() noexcept { return events_; }
+  EventRing<TimingRecord, 4096>& timing() noexcept { return timing_; }
+  const LatencyHistogram& wakeupLateness() const noexcept { return wakeup_lateness_; }
+  std::int64_t periodNs() const noexcept { return period_ns_; }
+  std::uint64_t cycles() const noexcept { return cycle_.load(std::memory_order_relaxed); }
+
+ private:
+  void runTimer(const std::atomic<bool>& stop) noexcept;
+  void runPoseTriggered(const std::atomic<bool>& stop) noexcept;
+  void noteOverrun(std::int64_t start_ns, std::int64_t end_ns, std::int64_t scheduled_ns) noexcept;
+
+  const core::SceneModel& model_;
+  Settings settings_;
+  ConfigMailbox& config_mailbox_;
+  LoopInputs& inputs_;
+  ObstacleProvider& obstacles_;
+  CommandSink& commands_;
+
+  core::ControllerConfig config_;
+  std::int64_t period_ns_ = 0;
+  core::Workspace workspace_;
+  core::StepInput input_;
+  core::StepOutput output_;
+  core::SceneVector q_command_;
+  core::SceneVector qd_command_;
+  core::SceneVector qd_zero_;
+  std::array<bool, core::kMaxChains> has_target_{};
+  std::int64_t newest_target_stamp_ns_ = 0;
+
+  std::atomic<std::uint64_t> cycle_{0};
+  std::uint64_t overruns_ = 0;
+  std::uint64_t compute_overruns_ = 0;
+  std::uint64_t late_wakeups_ = 0;
+  std::uint64_t skipped_periods_ = 0;
+  std::int64_t last_cycle_cpu_ns_ = 0;
+  std::uint64_t publish_failures_ = 0;
+  NodeState state_ = NodeState::kStarting;
+  core::StepStatus last_step_status_ = core::StepStatus::kOk;
+  LoopSnapshot snapshot_;  // the producer's copy of the last snapshot
+
+  LatestValueSlot<LoopSnapshot> snapshots_;
+  EventRing<LoopEvent, 256> events_;
+  EventRing<TimingRecord, 4096> timing_;
+  LatencyHistogram wakeup_lateness_;
+};
+
+}  // namespace cdik::node

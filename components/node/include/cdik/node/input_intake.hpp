@@ -1,0 +1,117 @@
+#pragma once
+// Where samples enter the node. Poses and joint states are taken in their readers' listener callbacks (on the
+// DDS receive thread: the shortest path to the loop, no extra thread switch), checked, and handed to the loop
+// through latest-value slots; an accepted pose also wakes a pose-triggered loop. OctoMaps (up to MiBs) are
+// taken on a thread of their own waiting on a WaitSet, so deserialising a map never delays a pose, and handed
+// to the ObstacleSink.
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "cdik/node/control_loop.hpp"
+#include "cdik/node/input_rejections.hpp"
+#include "cdik/node/obstacle_seam.hpp"
+#include "cdik/node/pose_validation.hpp"
+
+namespace cdik::node {
+
+/// Logs matches and incompatible QoS of a reader (what a ROS user needs to see when a topic does not connect).
+class ReaderDiagnostics : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit ReaderDiagnostics(std::string topic) : topic_(std::move(topic)) {}
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  const std::string& topic() const { return topic_; }
+  int matchedWriters() const { return matched_.load(std::memory_order_relaxed); }
+
+ private:
+  std::string topic_;
+  std::atomic<int> matched_{0};
+};
+
+/// /<chain>/target_pose: checks each pose (pose_validation.hpp), hands accepted ones to the loop.
+class PoseIntake final : public ReaderDiagnostics {
+ public:
+  PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot, LoopWakeup& wakeup,
+             RejectionReporter& rejections);
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+
+  std::uint64_t deadlineMisses() const { return deadline_misses_.load(std::memory_order_relaxed); }
+  std::uint64_t accepted() const { return accepted_.load(std::memory_order_relaxed); }
+  bool anyAccepted() const { return accepted() > 0; }
+  /// The newest accepted target (start-up only, before the loop consumes the slot).
+  bool latestForStartup(Eigen::Isometry3d& X_ST);
+
+ private:
+  PoseValidator validator_;
+  SharedLatestValueSlot<TargetSample>& slot_;
+  LoopWakeup& wakeup_;
+  RejectionReporter& rejections_;
+  std::atomic<std::uint64_t> accepted_{0};
+  std::atomic<std::uint64_t> deadline_misses_{0};
+  std::mutex startup_mutex_;
+  Eigen::Isometry3d startup_target_ = Eigen::Isometry3d::Identity();
+};
+
+/// /joint_states: matches names to scene joints (unknown names are ignored: grippers, other robots), checks
+/// sizes and finiteness, assembles the scene's state.
+class JointStateIntake final : public ReaderDiagnostics {
+ public:
+  JointStateIntake(std::string topic, const std::vector<std::string>& scene_joint_names,
+                   SharedLatestValueSlot<JointStateSample>& slot, RejectionReporter& rejections);
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+
+  /// Start-up: whether every scene joint has arrived, and the state when it has.
+  bool completeState(core::SceneVector& q);
+
+ private:
+  std::unordered_map<std::string, int> index_by_name_;
+  SharedLatestValueSlot<JointStateSample>& slot_;
+  RejectionReporter& rejections_;
+  std::mutex accumulator_mutex_;  // receive threads of different transports may call concurrently
+  JointStateSample accumulated_;
+  std::vector<std::int64_t> updated_ns_;
+  std::vector<bool> seen_;
+  std::vector<bool> seen_velocity_;
+};
+
+/// The OctoMap readers' thread: WaitSet on data_available, take, hand to the sink, report refusals.
+class MapIntake {
+ public:
+  MapIntake(std::vector<std::pair<eprosima::fastdds::dds::DataReader*, std::string>> readers, ObstacleSink& sink,
+            RejectionReporter& rejections);
+  ~MapIntake();
+  void start();
+  void stop();
+  std::uint64_t received() const { return received_.load(std::memory_order_relaxed); }
+
+ private:
+  void run();
+
+  std::vector<std::pair<eprosima::fastdds::dds::DataReader*, std::string>> readers_;
+  ObstacleSink& sink_;
+  RejectionReporter& rejections_;
+  eprosima::fastdds::dds::WaitSet waitset_;
+  eprosima::fastdds::dds::GuardCondition stop_condition_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<std::uint64_t> received_{0};
+  std::thread thread_;
+};
+
+}  // namespace cdik::node

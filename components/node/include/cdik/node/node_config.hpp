@@ -1,0 +1,168 @@
+#pragma once
+// The node's configuration file (deploy/cdik.yaml is the documented example): the scene, the DDS set-up
+// (domain, QoS file and profile names), topics per chain, the loop, the state source, start-up, input
+// checks, the command outputs, status, obstacles, logging and overrides of the controller parameters.
+// Every field is validated at load time; an error names the file, the field path, the value and what is
+// allowed. Checks that need the scene (chain names, parameter consistency) are in node.cpp.
+
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace cdik::node {
+
+/// A configuration error: the message names the source, the field, the value and the allowed range.
+class NodeConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class LoopTrigger {
+  kTimer,  ///< a cycle every loop period by absolute-time clock_nanosleep
+  kPose,   ///< a cycle on each arriving operator pose; the timer is the watchdog
+};
+
+enum class StateSource {
+  kInternal,     ///< the node integrates its own commands (simulation, position-controlled robots)
+  kJointStates,  ///< the measured state from /joint_states
+};
+
+enum class ControllerInterface { kPosition, kVelocity };
+
+/// How the joint names of /cdik/joint_command (and the ones expected on /joint_states) are formed.
+enum class JointNamePrefix {
+  kAuto,   ///< URDF names with one chain; "<chain>_<joint>" with several (ROS tf_prefix style)
+  kNone,   ///< URDF names (must be unique over the scene)
+  kChain,  ///< always "<chain>_<joint>"
+};
+
+/// What the loop does when the obstacle map in use is older than the controller's obstacle_timeout.
+enum class StaleMapPolicy {
+  kKeep,  ///< keep avoiding the last map (and say so in the status and the log)
+  kHold,  ///< hold (decelerate to rest, collision-safe against the last map) until a fresh map arrives
+};
+
+/// Which time the header.stamp of a joint command carries.
+enum class CommandStamp {
+  kCycle,   ///< the cycle's time (CLOCK_REALTIME), the ROS convention
+  kTarget,  ///< the stamp of the newest operator pose used (end-to-end latency measurement)
+};
+
+struct NodeConfig {
+  std::string source = "defaults";  ///< the file this came from, for messages
+  std::string scene = "ur10e_box";  ///< embedded scene name or scene YAML path (relative: to the config file)
+
+  struct Node {
+    std::string name = "cdik";  ///< ROS node name (ros_discovery_info, parameters)
+    std::string ros_namespace = "/";
+  } node;
+
+  struct Dds {
+    int domain_id = 0;     ///< 0..232
+    std::string qos_file;  ///< empty: the project's qos/cdik_qos.xml
+    std::string participant_profile = "cdik_participant";
+  } dds;
+
+  struct Topics {
+    /// The operator's target pose of each chain; "{chain}" is replaced by the chain name.
+    std::string target_pose = "/{chain}/target_pose";
+    std::map<std::string, std::string> target_pose_by_chain;  ///< per-chain overrides
+    std::string joint_states = "/joint_states";
+    std::string joint_command = "/cdik/joint_command";
+    std::string status = "/cdik/status";
+    std::string octomap_binary = "/octomap_binary";
+    std::string octomap_full = "/octomap_full";
+    bool octomap_full_enabled = false;
+  } topics;
+
+  /// Profile names in the QoS file (Fast DDS 2.9: <publisher>/<subscriber> profiles).
+  struct Qos {
+    std::string pose_reader = "cdik_pose_reader";
+    std::string joint_states_reader = "cdik_joint_states_reader";
+    std::string obstacle_reader = "cdik_obstacle_reader";
+    std::string command_writer = "cdik_command_writer";
+    std::string controller_writer = "cdik_controller_writer";
+    std::string status_writer = "cdik_status_writer";
+    /// Every deadline is loop period + this allowance, in s (Fast DDS fires deadline callbacks up to 1 ms
+    /// early and half the gaps of an exactly periodic stream are a little over the period).
+    double deadline_allowance = 0.004;
+  } qos;
+
+  struct Loop {
+    LoopTrigger trigger = LoopTrigger::kTimer;
+    bool sched_fifo = false;  ///< run the loop thread SCHED_FIFO (needs CAP_SYS_NICE or rtprio limits)
+    int sched_priority = 80;  ///< 1..99
+    int cpu = -1;             ///< pin the loop thread to this CPU; -1: no pinning
+    bool mlockall = false;    ///< lock all current and future pages (needs CAP_IPC_LOCK or memlock limits)
+  } loop;
+
+  struct State {
+    StateSource source = StateSource::kInternal;
+    double timeout = 0.1;  ///< s; joint_states older than this: fault (hold on the last command)
+  } state;
+
+  struct Startup {
+    double joint_states_wait = 2.0;  ///< s to wait for a complete /joint_states (state.source joint_states)
+    bool ik_first_pose = true;       ///< internal state without initial_q: start at a collision-free IK of
+                                     ///< the first operator poses
+    double first_pose_wait = 5.0;    ///< s to wait for those first poses (then: default posture)
+  } startup;
+
+  struct Input {
+    double max_pose_age = 0.1;           ///< s; a pose stamped longer ago (or as far ahead) is stale; 0: off
+    double quaternion_tolerance = 1e-3;  ///< | |q| - 1 | above this: rejected
+  } input;
+
+  struct Command {
+    JointNamePrefix joint_name_prefix = JointNamePrefix::kAuto;
+    CommandStamp stamp = CommandStamp::kCycle;
+  } command;
+
+  /// Optional std_msgs/Float64MultiArray for ros2_control forward position / velocity controllers.
+  struct ControllerOutput {
+    bool enabled = false;
+    std::string topic = "/forward_position_controller/commands";
+    ControllerInterface interface = ControllerInterface::kPosition;
+  } controller_output;
+
+  struct Status {
+    double rate = 25.0;  ///< Hz
+  } status;
+
+  struct Obstacles {
+    bool enabled = true;  ///< subscribe the OctoMap topics
+    StaleMapPolicy on_stale = StaleMapPolicy::kKeep;
+  } obstacles;
+
+  struct Logging {
+    std::string level = "info";  ///< trace, debug, info, warn, error, critical, off
+    std::string timing_csv;      ///< per-cycle timing log (empty: off); relative: to the working folder
+  } logging;
+
+  /// Controller parameters (controllerParameterSpecs() names) applied over the scene file's values.
+  std::map<std::string, double> parameters;
+};
+
+/// The defaults (what `cdik_node` runs without --config).
+NodeConfig defaultNodeConfig();
+
+/// Loads and validates a config file. Throws NodeConfigError.
+NodeConfig loadNodeConfig(const std::string& path);
+
+/// Parses config YAML text; `source` names it in messages, `base_dir` resolves relative paths.
+NodeConfig parseNodeConfig(const std::string& yaml_text, const std::string& source, const std::string& base_dir);
+
+/// The target-pose topic of `chain`: its override, else the pattern with "{chain}" replaced.
+std::string targetPoseTopic(const NodeConfig& config, const std::string& chain);
+
+/// Empty when `name` is an absolute ROS topic name ("/a/b_c", no empty tokens, no trailing '/'); else why not.
+std::string checkRosTopicName(const std::string& name);
+
+const char* toString(LoopTrigger trigger);
+const char* toString(StateSource source);
+const char* toString(ControllerInterface interface);
+const char* toString(JointNamePrefix prefix);
+const char* toString(StaleMapPolicy policy);
+const char* toString(CommandStamp stamp);
+
+}  // namespace cdik::node

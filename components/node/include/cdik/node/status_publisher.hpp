@@ -1,0 +1,81 @@
+#pragma once
+// The status thread: at status.rate it turns the loop's latest snapshot into a cdik_msgs/Status on
+// /cdik/status (RELIABLE), logs what the loop left in its event ring (state changes, overruns with their
+// cause, late wake-ups), and appends the loop's per-cycle timing records to the timing log. Everything that
+// formats strings or allocates for the status happens here, never in the loop.
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <fstream>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cdik/core/scene_model.hpp"
+#include "cdik/node/control_loop.hpp"
+#include "cdik/node/input_rejections.hpp"
+#include "cdik_msgs/msg/Status.h"
+
+namespace cdik::node {
+
+struct StatusCounters {
+  std::function<std::uint64_t()> pose_deadline_misses;     ///< requested deadline missed, all pose readers
+  std::function<std::uint64_t()> command_deadline_misses;  ///< offered deadline missed, the command writer
+};
+
+class StatusPublisher {
+ public:
+  StatusPublisher(eprosima::fastdds::dds::DataWriter* writer, const core::SceneModel& model, std::string scene_frame,
+                  double rate_hz, InputRejections& rejections, StatusCounters counters, std::string timing_csv_path);
+  ~StatusPublisher();
+
+  void start();
+  /// Before the loop runs: what start-up is doing (shown as hold_reason with state STARTING).
+  void setStartupPhase(const std::string& phase);
+  /// The loop whose snapshots to publish from now on (set once, before its thread starts).
+  void attachLoop(ControlLoop* loop);
+  /// Stops the thread, then publishes the loop's last (STOPPED) snapshot and waits up to `ack_timeout_s`
+  /// for reliable readers to acknowledge it.
+  void stopAndPublishFinal(double ack_timeout_s);
+
+  /// One status now (the thread calls it at the rate; tests may call it directly).
+  void publishOnce();
+
+ private:
+  void run();
+  void drainEvents();
+  void drainTiming();
+  std::string pairText(int pair, int body_a) const;
+
+  eprosima::fastdds::dds::DataWriter* writer_;
+  const core::SceneModel& model_;
+  std::string scene_frame_;
+  double rate_hz_;
+  InputRejections& rejections_;
+  StatusCounters counters_;
+  std::string timing_csv_path_;
+  std::ofstream timing_csv_;
+
+  std::atomic<ControlLoop*> loop_{nullptr};
+  std::mutex phase_mutex_;
+  std::string startup_phase_ = "starting";
+  cdik_msgs::msg::dds_::Status_ status_;
+  std::uint64_t late_wakeups_logged_ = 0;
+  std::int64_t late_wakeup_log_ns_ = 0;
+  std::uint64_t step_changes_ = 0;
+  std::int64_t step_change_log_ns_ = 0;
+  std::uint64_t pose_deadline_misses_logged_ = 0;
+  std::int64_t deadline_log_ns_ = 0;
+
+  std::mutex stop_mutex_;
+  std::condition_variable stop_signal_;
+  bool stop_requested_ = false;
+  std::thread thread_;
+};
+
+}  // namespace cdik::node

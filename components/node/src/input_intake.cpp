@@ -1,0 +1,228 @@
+#include "cdik/node/input_intake.hpp"
+
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <cmath>
+
+#include "cdik/node/clock.hpp"
+#include "cdik/node/dds_support.hpp"
+#include "geometry_msgs/msg/PoseStamped.h"
+#include "octomap_msgs/msg/Octomap.h"
+#include "sensor_msgs/msg/JointState.h"
+
+namespace cdik::node {
+
+namespace fdds = eprosima::fastdds::dds;
+
+void ReaderDiagnostics::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
+  matched_.store(status.current_count, std::memory_order_relaxed);
+  if (status.current_count_change > 0) {
+    spdlog::info("{}: a writer matched ({} now)", topic_, status.current_count);
+  } else if (status.current_count_change < 0) {
+    spdlog::info("{}: a writer left ({} now)", topic_, status.current_count);
+  }
+}
+
+void ReaderDiagnostics::on_requested_incompatible_qos(fdds::DataReader*,
+                                                      const fdds::RequestedIncompatibleQosStatus& status) {
+  spdlog::warn(
+      "{}: a writer was not matched: incompatible {} QoS (see qos/README.md for what a ROS 2 publisher "
+      "must use)",
+      topic_, dds::qosPolicyName(status.last_policy_id));
+}
+
+PoseIntake::PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot,
+                       LoopWakeup& wakeup, RejectionReporter& rejections)
+    : ReaderDiagnostics(std::move(topic)),
+      validator_(std::move(validator)),
+      slot_(slot),
+      wakeup_(wakeup),
+      rejections_(rejections) {}
+
+void PoseIntake::on_data_available(fdds::DataReader* reader) {
+  geometry_msgs::msg::dds_::PoseStamped_ sample;
+  fdds::SampleInfo info;
+  bool any_accepted = false;
+  while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    PoseInput pose;
+    pose.frame_id = sample.header().frame_id();
+    pose.stamp_ns = rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+    pose.position[0] = sample.pose().position().x();
+    pose.position[1] = sample.pose().position().y();
+    pose.position[2] = sample.pose().position().z();
+    pose.orientation_xyzw[0] = sample.pose().orientation().x();
+    pose.orientation_xyzw[1] = sample.pose().orientation().y();
+    pose.orientation_xyzw[2] = sample.pose().orientation().z();
+    pose.orientation_xyzw[3] = sample.pose().orientation().w();
+    Eigen::Isometry3d X_ST;
+    PoseRejection kind = PoseRejection::kNone;
+    std::string reason;
+    if (!validator_.check(pose, realtimeNs(), X_ST, kind, reason)) {
+      rejections_.reportRejection(topic(), std::string(toString(kind)) + ": " + reason);
+      continue;
+    }
+    const std::uint64_t sequence = accepted_.fetch_add(1, std::memory_order_relaxed) + 1;
+    const std::int64_t received = monotonicNs();
+    slot_.publishWith([&](TargetSample& target) {
+      target.X_ST = X_ST;
+      target.received_ns = received;
+      target.stamp_ns = pose.stamp_ns;
+      target.sequence = sequence;
+    });
+    {
+      std::lock_guard<std::mutex> lock(startup_mutex_);
+      startup_target_ = X_ST;
+    }
+    any_accepted = true;
+  }
+  if (any_accepted) wakeup_.notify();
+}
+
+void PoseIntake::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) {
+  deadline_misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
+}
+
+bool PoseIntake::latestForStartup(Eigen::Isometry3d& X_ST) {
+  if (!anyAccepted()) return false;
+  std::lock_guard<std::mutex> lock(startup_mutex_);
+  X_ST = startup_target_;
+  return true;
+}
+
+JointStateIntake::JointStateIntake(std::string topic, const std::vector<std::string>& scene_joint_names,
+                                   SharedLatestValueSlot<JointStateSample>& slot, RejectionReporter& rejections)
+    : ReaderDiagnostics(std::move(topic)), slot_(slot), rejections_(rejections) {
+  const auto count = static_cast<Eigen::Index>(scene_joint_names.size());
+  for (std::size_t i = 0; i < scene_joint_names.size(); ++i) index_by_name_[scene_joint_names[i]] = static_cast<int>(i);
+  accumulated_.q = core::SceneVector::Zero(count);
+  accumulated_.qd = core::SceneVector::Zero(count);
+  updated_ns_.assign(scene_joint_names.size(), 0);
+  seen_.assign(scene_joint_names.size(), false);
+  seen_velocity_.assign(scene_joint_names.size(), false);
+}
+
+void JointStateIntake::on_data_available(fdds::DataReader* reader) {
+  sensor_msgs::msg::dds_::JointState_ sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    const std::size_t names = sample.name().size();
+    if (sample.position().size() != names || (!sample.velocity().empty() && sample.velocity().size() != names)) {
+      rejections_.reportRejection(topic(), "sizes differ: " + std::to_string(names) + " names, " +
+                                               std::to_string(sample.position().size()) + " positions, " +
+                                               std::to_string(sample.velocity().size()) + " velocities");
+      continue;
+    }
+    bool finite = true;
+    for (double value : sample.position()) finite = finite && std::isfinite(value);
+    for (double value : sample.velocity()) finite = finite && std::isfinite(value);
+    if (!finite) {
+      rejections_.reportRejection(topic(), "a position or velocity is not finite");
+      continue;
+    }
+    const std::int64_t now = monotonicNs();
+    std::lock_guard<std::mutex> lock(accumulator_mutex_);
+    for (std::size_t i = 0; i < names; ++i) {
+      const auto found = index_by_name_.find(sample.name()[i]);
+      if (found == index_by_name_.end()) continue;
+      const auto index = static_cast<std::size_t>(found->second);
+      accumulated_.q[found->second] = sample.position()[i];
+      if (!sample.velocity().empty()) {
+        accumulated_.qd[found->second] = sample.velocity()[i];
+        seen_velocity_[index] = true;
+      }
+      updated_ns_[index] = now;
+      seen_[index] = true;
+    }
+    bool complete = true;
+    bool velocity = true;
+    std::int64_t oldest = now;
+    for (std::size_t i = 0; i < seen_.size(); ++i) {
+      complete = complete && seen_[i];
+      velocity = velocity && seen_velocity_[i];
+      oldest = std::min(oldest, updated_ns_[i]);
+    }
+    accumulated_.complete = complete;
+    accumulated_.has_velocity = velocity;
+    accumulated_.oldest_update_ns = oldest;
+    slot_.publish(accumulated_);
+  }
+}
+
+bool JointStateIntake::completeState(core::SceneVector& q) {
+  std::lock_guard<std::mutex> lock(accumulator_mutex_);
+  if (!accumulated_.complete) return false;
+  q = accumulated_.q;
+  return true;
+}
+
+MapIntake::MapIntake(std::vector<std::pair<fdds::DataReader*, std::string>> readers, ObstacleSink& sink,
+                     RejectionReporter& rejections)
+    : readers_(std::move(readers)), sink_(sink), rejections_(rejections) {
+  for (auto& [reader, topic] : readers_) {
+    fdds::StatusCondition& condition = reader->get_statuscondition();
+    condition.set_enabled_statuses(fdds::StatusMask::data_available());
+    waitset_.attach_condition(condition);
+  }
+  waitset_.attach_condition(stop_condition_);
+}
+
+MapIntake::~MapIntake() {
+  stop();
+}
+
+void MapIntake::start() {
+  if (readers_.empty() || thread_.joinable()) return;
+  thread_ = std::thread([this] { run(); });
+}
+
+void MapIntake::stop() {
+  stopping_.store(true);
+  stop_condition_.set_trigger_value(true);
+  if (thread_.joinable()) thread_.join();
+  // Detach before the readers are deleted (their status conditions die with them).
+  for (auto& entry : readers_) waitset_.detach_condition(entry.first->get_statuscondition());
+  readers_.clear();
+  waitset_.detach_condition(stop_condition_);
+}
+
+void MapIntake::run() {
+  octomap_msgs::msg::dds_::Octomap_ sample;
+  fdds::SampleInfo info;
+  fdds::ConditionSeq active;
+  while (!stopping_.load()) {
+    // A finite wait so a lost wake-up can never keep the thread from stopping.
+    waitset_.wait(active, eprosima::fastrtps::Duration_t(0, 200'000'000));
+    if (stopping_.load()) break;
+    for (auto& [reader, topic] : readers_) {
+      while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        received_.fetch_add(1, std::memory_order_relaxed);
+        ObstacleMapSample map;
+        map.topic = topic;
+        map.frame_id = sample.header().frame_id();
+        map.stamp_ns = rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+        map.received_ns = monotonicNs();
+        map.binary = sample.binary();
+        map.id = sample.id();
+        map.resolution = sample.resolution();
+        map.data = std::move(sample.data());
+        sample.data().clear();
+        const std::size_t bytes = map.data.size();
+        ObstacleAcceptance acceptance;
+        try {
+          acceptance = sink_.submit(std::move(map));
+        } catch (const std::exception& error) {
+          acceptance = {false, std::string("the obstacle sink threw: ") + error.what()};
+        }
+        if (!acceptance.accepted) {
+          rejections_.reportRejection(topic, acceptance.reason + " (" + std::to_string(bytes) + "-byte map)");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace cdik::node

@@ -1,0 +1,398 @@
+#include "cdik/node/node.hpp"
+
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+
+#include <chrono>
+#include <set>
+#include <thread>
+
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/node/clock.hpp"
+#include "cdik/node/command_writer.hpp"
+#include "cdik/node/config_mailbox.hpp"
+#include "cdik/node/control_loop.hpp"
+#include "cdik/node/dds_support.hpp"
+#include "cdik/node/input_intake.hpp"
+#include "cdik/node/input_rejections.hpp"
+#include "cdik/node/joint_naming.hpp"
+#include "cdik/node/realtime_setup.hpp"
+#include "cdik/node/startup_state.hpp"
+#include "cdik/node/status_publisher.hpp"
+#include "cdik_msgs/msg/StatusPubSubTypes.h"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "octomap_msgs/msg/OctomapPubSubTypes.h"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "std_msgs/msg/Float64MultiArrayPubSubTypes.h"
+
+namespace cdik::node {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+/// Counts the command writer's offered-deadline misses and logs matches / incompatible QoS.
+class WriterDiagnostics final : public fdds::DataWriterListener {
+ public:
+  explicit WriterDiagnostics(std::string topic) : topic_(std::move(topic)) {}
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
+    if (status.current_count_change > 0) spdlog::info("{}: a reader matched ({} now)", topic_, status.current_count);
+    if (status.current_count_change < 0) spdlog::info("{}: a reader left ({} now)", topic_, status.current_count);
+  }
+  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& status) override {
+    misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
+  }
+  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& status) override {
+    spdlog::warn("{}: a reader was not matched: incompatible {} QoS (see qos/README.md)", topic_,
+                 dds::qosPolicyName(status.last_policy_id));
+  }
+  std::uint64_t misses() const { return misses_.load(std::memory_order_relaxed); }
+
+ private:
+  std::string topic_;
+  std::atomic<std::uint64_t> misses_{0};
+};
+
+const fdds::StatusMask kReaderMask = fdds::StatusMask::data_available()
+                                     << fdds::StatusMask::subscription_matched()
+                                     << fdds::StatusMask::requested_deadline_missed()
+                                     << fdds::StatusMask::requested_incompatible_qos();
+const fdds::StatusMask kMapReaderMask = fdds::StatusMask::subscription_matched()
+                                        << fdds::StatusMask::requested_incompatible_qos();
+const fdds::StatusMask kWriterMask = fdds::StatusMask::publication_matched()
+                                     << fdds::StatusMask::offered_deadline_missed()
+                                     << fdds::StatusMask::offered_incompatible_qos();
+
+core::ControllerConfig applyParameterOverrides(const NodeConfig& config, core::ControllerConfig controller) {
+  for (const auto& [name, value] : config.parameters) {
+    const core::ParameterSpec* spec = core::findParameterSpec(name);
+    if (spec != nullptr) core::setParameterValue(controller, *spec, value);
+  }
+  try {
+    controller.validate();
+  } catch (const std::invalid_argument& error) {
+    throw NodeConfigError(config.source + ": parameters (over the scene's): " + error.what());
+  }
+  return controller;
+}
+
+}  // namespace
+
+struct CdikNode::Impl {
+  NodeConfig config;
+  core::SceneFile scene;
+  core::SceneModel model;
+  core::ControllerConfig controller;
+  std::vector<std::string> joint_names;
+  double deadline_s = 0.0;
+
+  InputRejections rejections;
+  std::unique_ptr<ObstaclePipeline> obstacles;
+  std::unique_ptr<ConfigMailbox> mailbox;
+  LoopInputs inputs;
+
+  // DDS entities (owned by the participant; deleted by deleteParticipant()).
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher = nullptr;
+  fdds::Subscriber* subscriber = nullptr;
+  fdds::TypeSupport pose_type{new geometry_msgs::msg::dds_::PoseStamped_PubSubType()};
+  fdds::TypeSupport joint_state_type{new sensor_msgs::msg::dds_::JointState_PubSubType()};
+  fdds::TypeSupport octomap_type{new octomap_msgs::msg::dds_::Octomap_PubSubType()};
+  fdds::TypeSupport status_type{new cdik_msgs::msg::dds_::Status_PubSubType()};
+  fdds::TypeSupport multi_array_type{new std_msgs::msg::dds_::Float64MultiArray_PubSubType()};
+  std::vector<fdds::DataReader*> readers;
+  std::vector<fdds::DataWriter*> writers;
+  fdds::DataWriter* command_writer = nullptr;
+  fdds::DataWriter* controller_writer = nullptr;
+  fdds::DataWriter* status_writer = nullptr;
+
+  // Listeners outlive the entities: they are destroyed after deleteParticipant().
+  std::vector<std::unique_ptr<PoseIntake>> pose_intakes;
+  std::unique_ptr<JointStateIntake> joint_state_intake;
+  std::vector<std::unique_ptr<ReaderDiagnostics>> map_diagnostics;
+  std::unique_ptr<WriterDiagnostics> command_diagnostics;
+  std::unique_ptr<WriterDiagnostics> controller_diagnostics;
+  std::unique_ptr<WriterDiagnostics> status_diagnostics;
+
+  std::unique_ptr<CommandWriter> command_sink;
+  std::unique_ptr<StatusPublisher> status;
+  std::unique_ptr<MapIntake> map_intake;
+  std::unique_ptr<ControlLoop> loop;
+  std::thread loop_thread;
+  std::atomic<bool> loop_stop{false};
+  std::atomic<int> loop_go{0};  // the loop thread waits for its scheduling policy: 1 run, -1 abandon
+  bool started = false;
+  bool stopped = false;
+
+  void checkAgainstScene();
+  void createEntities();
+  void teardown();
+};
+
+void CdikNode::Impl::checkAgainstScene() {
+  std::string chains;
+  for (const core::ChainModel& chain : model.chains) chains += (chains.empty() ? "" : ", ") + chain.name;
+  for (const auto& [chain, topic] : config.topics.target_pose_by_chain) {
+    if (model.findChain(chain) == nullptr) {
+      throw NodeConfigError(config.source + ": topics.chains." + chain + ": the scene " + scene.source +
+                            " has no chain '" + chain + "'; its chains: " + chains);
+    }
+  }
+  const double period = controller.loopPeriod();
+  if (controller.hold_timeout < period) {
+    throw NodeConfigError(config.source + ": parameters.hold_timeout = " + std::to_string(controller.hold_timeout) +
+                          " s is shorter than the loop period " + std::to_string(period) +
+                          " s: every cycle would hold; allowed: at least one period (default: period + " +
+                          "qos.deadline_allowance)");
+  }
+  if (config.loop.trigger == LoopTrigger::kPose && config.qos.deadline_allowance >= period) {
+    throw NodeConfigError(config.source +
+                          ": qos.deadline_allowance = " + std::to_string(config.qos.deadline_allowance) +
+                          " s must be shorter than the loop period " + std::to_string(period) + " s");
+  }
+  std::set<std::string> topics;
+  auto unique = [&](const std::string& topic, const std::string& field) {
+    if (!topics.insert(topic).second) {
+      throw NodeConfigError(config.source + ": " + field + ": '" + topic + "' is already used by another topic");
+    }
+  };
+  for (const core::ChainModel& chain : model.chains) unique(targetPoseTopic(config, chain.name), "topics.target_pose");
+  unique(config.topics.joint_command, "topics.joint_command");
+  unique(config.topics.status, "topics.status");
+  if (config.controller_output.enabled) unique(config.controller_output.topic, "controller_output.topic");
+  try {
+    joint_names = sceneJointNames(model, config.command.joint_name_prefix);
+  } catch (const std::invalid_argument& error) {
+    throw NodeConfigError(config.source + ": " + error.what());
+  }
+}
+
+void CdikNode::Impl::createEntities() {
+  const std::string qos_file = dds::resolveQosFile(config.dds.qos_file);
+  dds::loadQosFile(qos_file);
+  participant = dds::createParticipant(config.dds.domain_id, config.dds.participant_profile, config.node.name);
+  publisher = dds::createPublisher(participant);
+  subscriber = dds::createSubscriber(participant);
+
+  const PoseCheckLimits limits{config.input.quaternion_tolerance, config.input.max_pose_age};
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const std::string topic = targetPoseTopic(config, model.chains[c].name);
+    pose_intakes.push_back(std::make_unique<PoseIntake>(topic, PoseValidator(scene, model, static_cast<int>(c), limits),
+                                                        inputs.targets[c], inputs.wakeup, rejections));
+    readers.push_back(dds::createReader(subscriber, dds::createTopic(participant, topic, pose_type),
+                                        dds::readerQos(subscriber, config.qos.pose_reader, deadline_s),
+                                        config.qos.pose_reader, pose_intakes.back().get(), kReaderMask));
+  }
+  if (config.state.source == StateSource::kJointStates) {
+    joint_state_intake =
+        std::make_unique<JointStateIntake>(config.topics.joint_states, joint_names, inputs.joint_state, rejections);
+    readers.push_back(dds::createReader(subscriber,
+                                        dds::createTopic(participant, config.topics.joint_states, joint_state_type),
+                                        dds::readerQos(subscriber, config.qos.joint_states_reader),
+                                        config.qos.joint_states_reader, joint_state_intake.get(), kReaderMask));
+  }
+  std::vector<std::pair<fdds::DataReader*, std::string>> map_readers;
+  if (config.obstacles.enabled) {
+    std::vector<std::string> map_topics{config.topics.octomap_binary};
+    if (config.topics.octomap_full_enabled) map_topics.push_back(config.topics.octomap_full);
+    for (const std::string& topic : map_topics) {
+      map_diagnostics.push_back(std::make_unique<ReaderDiagnostics>(topic));
+      fdds::DataReader* reader =
+          dds::createReader(subscriber, dds::createTopic(participant, topic, octomap_type),
+                            dds::readerQos(subscriber, config.qos.obstacle_reader), config.qos.obstacle_reader,
+                            map_diagnostics.back().get(), kMapReaderMask);
+      readers.push_back(reader);
+      map_readers.emplace_back(reader, topic);
+    }
+  }
+
+  command_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.joint_command);
+  command_writer =
+      dds::createWriter(publisher, dds::createTopic(participant, config.topics.joint_command, joint_state_type),
+                        dds::writerQos(publisher, config.qos.command_writer, deadline_s), config.qos.command_writer,
+                        command_diagnostics.get(), kWriterMask);
+  writers.push_back(command_writer);
+  if (config.controller_output.enabled) {
+    controller_diagnostics = std::make_unique<WriterDiagnostics>(config.controller_output.topic);
+    controller_writer =
+        dds::createWriter(publisher, dds::createTopic(participant, config.controller_output.topic, multi_array_type),
+                          dds::writerQos(publisher, config.qos.controller_writer, deadline_s),
+                          config.qos.controller_writer, controller_diagnostics.get(), kWriterMask);
+    writers.push_back(controller_writer);
+  }
+  status_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.status);
+  status_writer = dds::createWriter(publisher, dds::createTopic(participant, config.topics.status, status_type),
+                                    dds::writerQos(publisher, config.qos.status_writer), config.qos.status_writer,
+                                    status_diagnostics.get(), kWriterMask);
+  writers.push_back(status_writer);
+
+  command_sink = std::make_unique<CommandWriter>(command_writer, controller_writer, joint_names,
+                                                 config.controller_output.interface);
+  StatusCounters counters;
+  counters.pose_deadline_misses = [this] {
+    std::uint64_t total = 0;
+    for (const auto& intake : pose_intakes) total += intake->deadlineMisses();
+    return total;
+  };
+  counters.command_deadline_misses = [this] { return command_diagnostics->misses(); };
+  status = std::make_unique<StatusPublisher>(status_writer, model, scene.scene_frame, config.status.rate, rejections,
+                                             counters, config.logging.timing_csv);
+  map_intake = std::make_unique<MapIntake>(std::move(map_readers), *obstacles, rejections);
+  spdlog::info(
+      "DDS participant {} on domain {} (profile {}, QoS file {}); deadlines {:.1f} ms = period {:.1f} ms + "
+      "allowance {:.1f} ms",
+      dds::guidText(participant->guid()), config.dds.domain_id, config.dds.participant_profile, qos_file,
+      deadline_s * 1e3, controller.loopPeriod() * 1e3, config.qos.deadline_allowance * 1e3);
+}
+
+void CdikNode::Impl::teardown() {
+  if (map_intake) map_intake->stop();
+  dds::deleteParticipant(participant);
+  participant = nullptr;
+}
+
+CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
+  Impl& n = *impl_;
+  n.config = std::move(options.config);
+  try {
+    n.scene = core::loadSceneFile(n.config.scene);
+    n.model = core::buildScene(n.scene.spec);
+  } catch (const std::exception& error) {
+    throw NodeConfigError(n.config.source + ": scene: " + error.what());
+  }
+  n.controller = applyParameterOverrides(n.config, n.scene.config);
+  n.checkAgainstScene();
+  n.deadline_s = dds::derivedDeadline(n.controller.loopPeriod(), n.config.qos.deadline_allowance);
+  n.mailbox = std::make_unique<ConfigMailbox>(n.controller);
+  const ObstaclePipelineContext context{&n.scene, &n.model, &n.rejections};
+  n.obstacles = options.obstacle_pipeline ? options.obstacle_pipeline(context) : makeUnbuiltObstaclePipeline(context);
+  if (!n.obstacles) throw std::runtime_error("the obstacle pipeline factory returned nothing");
+  try {
+    n.createEntities();
+  } catch (...) {
+    n.teardown();
+    throw;
+  }
+  std::string names;
+  for (const std::string& name : n.joint_names) names += (names.empty() ? "" : " ") + name;
+  spdlog::info("scene {}: {} chain(s), {} joints [{}], loop {} at {:.0f} Hz, state {}", n.scene.source,
+               n.model.chains.size(), n.model.total_dof, names, toString(n.config.loop.trigger), n.controller.loop_rate,
+               toString(n.config.state.source));
+}
+
+CdikNode::~CdikNode() {
+  try {
+    stop();
+  } catch (...) {
+  }
+}
+
+bool CdikNode::start(const std::atomic<bool>& stop_requested) {
+  Impl& n = *impl_;
+  if (n.started) return true;
+  lockMemoryIfConfigured(n.config.loop);
+  n.status->start();
+  n.map_intake->start();
+
+  StartupInputs startup;
+  startup.scene = &n.scene;
+  startup.model = &n.model;
+  startup.config = n.controller;
+  startup.node_config = &n.config;
+  startup.joint_states = n.joint_state_intake.get();
+  for (const auto& intake : n.pose_intakes) startup.poses.push_back(intake.get());
+  startup.stop = &stop_requested;
+  startup.on_phase = [&n](const std::string& phase) { n.status->setStartupPhase(phase); };
+  const StartState start = chooseStartState(startup);
+  if (stop_requested.load()) return false;
+  spdlog::info("start state from {}: minimum distance {:.1f} mm", start.origin, start.min_distance * 1e3);
+  if (start.min_distance < 0.0) {
+    spdlog::warn("the start state overlaps an obstacle or itself by {:.1f} mm: the motion core pushes it out",
+                 -start.min_distance * 1e3);
+  }
+
+  ControlLoop::Settings settings;
+  settings.trigger = n.config.loop.trigger;
+  settings.state_source = n.config.state.source;
+  settings.state_timeout_s = n.config.state.timeout;
+  settings.on_stale = n.config.obstacles.on_stale;
+  settings.command_stamp = n.config.command.stamp;
+  settings.deadline_allowance_s = n.config.qos.deadline_allowance;
+  n.loop =
+      std::make_unique<ControlLoop>(n.model, settings, *n.mailbox, n.inputs, *n.obstacles, *n.command_sink, start.q);
+  n.status->attachLoop(n.loop.get());
+
+  // The thread waits for its scheduling policy before the first cycle.
+  n.loop_thread = std::thread([&n] {
+    while (n.loop_go.load(std::memory_order_acquire) == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (n.loop_go.load() < 0) return;
+    prefaultStack(64 * 1024);
+    n.loop->run(n.loop_stop);
+  });
+  try {
+    applyLoopThreadPolicy(n.loop_thread, n.config.loop);
+  } catch (...) {
+    n.loop_go.store(-1, std::memory_order_release);
+    n.loop_thread.join();
+    throw;
+  }
+  n.loop_go.store(1, std::memory_order_release);
+  n.started = true;
+  return true;
+}
+
+void CdikNode::stop() {
+  Impl& n = *impl_;
+  if (n.stopped) return;
+  n.stopped = true;
+  if (n.loop_thread.joinable()) {
+    n.loop_stop.store(true, std::memory_order_release);
+    n.loop->requestWake();
+    n.loop_thread.join();  // the loop writes the final zero-velocity command on its way out
+    spdlog::info("final zero-velocity command written after {} cycles", n.loop->cycles());
+  }
+  if (n.status) n.status->stopAndPublishFinal(1.0);
+  if (n.command_writer != nullptr) n.command_writer->wait_for_acknowledgments(dds::toDuration(0.5));
+  n.teardown();
+  spdlog::info("DDS entities deleted");
+}
+
+std::string CdikNode::requestConfig(const core::ControllerConfig& config) {
+  return impl_->mailbox->request(config);
+}
+core::ControllerConfig CdikNode::currentConfig() const {
+  return impl_->mailbox->accepted();
+}
+
+EndpointGuids CdikNode::endpointGuids() const {
+  EndpointGuids guids;
+  if (impl_->participant == nullptr) return guids;
+  guids.participant = impl_->participant->guid();
+  for (fdds::DataReader* reader : impl_->readers) guids.readers.push_back(reader->guid());
+  for (fdds::DataWriter* writer : impl_->writers) guids.writers.push_back(writer->guid());
+  return guids;
+}
+
+fdds::DomainParticipant* CdikNode::participant() const {
+  return impl_->participant;
+}
+RejectionReporter& CdikNode::rejections() {
+  return impl_->rejections;
+}
+const NodeConfig& CdikNode::config() const {
+  return impl_->config;
+}
+const core::SceneFile& CdikNode::scene() const {
+  return impl_->scene;
+}
+const core::SceneModel& CdikNode::model() const {
+  return impl_->model;
+}
+const std::vector<std::string>& CdikNode::jointNames() const {
+  return impl_->joint_names;
+}
+std::uint64_t CdikNode::cycles() const {
+  return impl_->loop ? impl_->loop->cycles() : 0;
+}
+
+}  // namespace cdik::node

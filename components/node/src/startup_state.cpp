@@ -1,0 +1,121 @@
+#include "cdik/node/startup_state.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+#include "cdik/core/ik_search.hpp"
+#include "cdik/node/clock.hpp"
+
+namespace cdik::node {
+namespace {
+
+bool stopRequested(const StartupInputs& inputs) {
+  return inputs.stop != nullptr && inputs.stop->load();
+}
+
+/// Polls `ready` every 10 ms until it is true, `seconds` pass or a stop is requested.
+template <typename Ready>
+bool waitFor(const StartupInputs& inputs, double seconds, Ready&& ready) {
+  const std::int64_t deadline = monotonicNs() + secondsToNs(seconds);
+  for (;;) {
+    if (ready()) return true;
+    if (stopRequested(inputs) || monotonicNs() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+core::SceneVector defaultPosture(const core::SceneModel& model) {
+  core::SceneVector q = core::SceneVector::Zero(model.total_dof);
+  for (const core::ChainModel& chain : model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
+  return q;
+}
+
+}  // namespace
+
+StartState chooseStartState(const StartupInputs& inputs) {
+  const core::SceneModel& model = *inputs.model;
+  const NodeConfig& config = *inputs.node_config;
+  auto phase = [&](const std::string& text) {
+    if (inputs.on_phase) inputs.on_phase(text);
+  };
+  StartState start;
+
+  if (config.state.source == StateSource::kJointStates && inputs.joint_states != nullptr) {
+    phase("waiting for a complete " + config.topics.joint_states);
+    core::SceneVector q;
+    if (waitFor(inputs, config.startup.joint_states_wait, [&] { return inputs.joint_states->completeState(q); })) {
+      start.q = q;
+      start.origin = config.topics.joint_states;
+    } else {
+      spdlog::warn(
+          "no complete {} within startup.joint_states_wait = {} s; starting from the scene's posture, "
+          "in FAULT until the joint states arrive",
+          config.topics.joint_states, config.startup.joint_states_wait);
+    }
+  }
+
+  if (start.origin.empty() && !inputs.scene->initial_q.empty()) {
+    start.q = defaultPosture(model);
+    std::string chains;
+    for (const core::ChainModel& chain : model.chains) {
+      const auto found = inputs.scene->initial_q.find(chain.name);
+      if (found == inputs.scene->initial_q.end()) continue;
+      if (static_cast<int>(found->second.size()) != chain.dof()) {
+        throw std::runtime_error("scene initial_q of " + chain.name + " has " + std::to_string(found->second.size()) +
+                                 " values, the chain has " + std::to_string(chain.dof()) + " joints");
+      }
+      for (int j = 0; j < chain.dof(); ++j) start.q[chain.dof_offset + j] = found->second[static_cast<std::size_t>(j)];
+      chains += (chains.empty() ? "" : ", ") + chain.name;
+    }
+    start.origin = "the scene's initial_q (" + chains + ")";
+  }
+
+  if (start.origin.empty() && config.state.source == StateSource::kInternal && config.startup.ik_first_pose) {
+    phase("waiting for the first operator poses");
+    const bool all = waitFor(inputs, config.startup.first_pose_wait, [&] {
+      for (PoseIntake* pose : inputs.poses) {
+        if (!pose->anyAccepted()) return false;
+      }
+      return true;
+    });
+    std::array<core::ChainTarget, core::kMaxChains> targets{};
+    int with_target = 0;
+    for (std::size_t c = 0; c < inputs.poses.size(); ++c) {
+      if (inputs.poses[c]->latestForStartup(targets[c].X_ST)) {
+        targets[c].valid = true;
+        ++with_target;
+      }
+    }
+    if (!all) {
+      spdlog::warn("operator poses for {} of {} chains within startup.first_pose_wait = {} s", with_target,
+                   inputs.poses.size(), config.startup.first_pose_wait);
+    }
+    if (with_target > 0 && !stopRequested(inputs)) {
+      phase("searching a collision-free IK of the first poses");
+      std::string why;
+      const auto t0 = monotonicNs();
+      const auto ik = core::findCollisionFreeIk(model, inputs.config, targets, core::IkSearchOptions{}, why);
+      if (ik) {
+        start.q = ik->q;
+        start.origin = "a collision-free IK of the first operator poses (" + std::to_string(ik->starts_tried) +
+                       " starts, " + std::to_string(ik->solutions_found) + " converged, " +
+                       std::to_string(static_cast<int>(nsToSeconds(monotonicNs() - t0) * 1e3)) + " ms)";
+      } else {
+        spdlog::warn("no collision-free IK of the first operator poses ({}); starting from the default posture", why);
+      }
+    }
+  }
+
+  if (start.origin.empty()) {
+    start.q = defaultPosture(model);
+    start.origin = "the default posture";
+  }
+  core::Workspace workspace(model);
+  start.min_distance = core::sceneMinimumDistance(model, workspace, start.q, 1.0);
+  return start;
+}
+
+}  // namespace cdik::node

@@ -1,0 +1,254 @@
+#include "cdik/node/status_publisher.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "cdik/node/clock.hpp"
+#include "cdik/node/dds_support.hpp"
+
+namespace cdik::node {
+namespace {
+
+const char* triggerName(std::uint8_t trigger) {
+  switch (static_cast<CycleTrigger>(trigger)) {
+    case CycleTrigger::kTimer:
+      return "timer";
+    case CycleTrigger::kPose:
+      return "pose";
+    case CycleTrigger::kWatchdog:
+      return "watchdog";
+  }
+  return "?";
+}
+
+}  // namespace
+
+StatusPublisher::StatusPublisher(eprosima::fastdds::dds::DataWriter* writer, const core::SceneModel& model,
+                                 std::string scene_frame, double rate_hz, InputRejections& rejections,
+                                 StatusCounters counters, std::string timing_csv_path)
+    : writer_(writer),
+      model_(model),
+      scene_frame_(std::move(scene_frame)),
+      rate_hz_(rate_hz),
+      rejections_(rejections),
+      counters_(std::move(counters)),
+      timing_csv_path_(std::move(timing_csv_path)) {
+  if (!timing_csv_path_.empty()) {
+    timing_csv_.open(timing_csv_path_);
+    if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
+    timing_csv_ << "cycle,wake_s,lateness_us,step_us,publish_us,cycle_us,cpu_us,trigger,state,step_status\n";
+  }
+  status_.chains().resize(model_.chains.size());
+  for (std::size_t c = 0; c < model_.chains.size(); ++c) status_.chains()[c].chain(model_.chains[c].name);
+}
+
+StatusPublisher::~StatusPublisher() {
+  {
+    std::lock_guard<std::mutex> lock(stop_mutex_);
+    stop_requested_ = true;
+  }
+  stop_signal_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+void StatusPublisher::start() {
+  thread_ = std::thread([this] { run(); });
+}
+
+void StatusPublisher::setStartupPhase(const std::string& phase) {
+  std::lock_guard<std::mutex> lock(phase_mutex_);
+  startup_phase_ = phase;
+}
+
+void StatusPublisher::attachLoop(ControlLoop* loop) {
+  loop_.store(loop, std::memory_order_release);
+}
+
+void StatusPublisher::run() {
+  const auto period = std::chrono::nanoseconds(secondsToNs(1.0 / rate_hz_));
+  auto next = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(stop_mutex_);
+  while (!stop_requested_) {
+    lock.unlock();
+    publishOnce();
+    drainEvents();
+    drainTiming();
+    lock.lock();
+    next += period;
+    stop_signal_.wait_until(lock, next, [this] { return stop_requested_; });
+  }
+}
+
+void StatusPublisher::stopAndPublishFinal(double ack_timeout_s) {
+  {
+    std::lock_guard<std::mutex> lock(stop_mutex_);
+    stop_requested_ = true;
+  }
+  stop_signal_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  publishOnce();
+  drainEvents();
+  drainTiming();
+  if (timing_csv_.is_open()) timing_csv_.flush();
+  const auto result = writer_->wait_for_acknowledgments(dds::toDuration(ack_timeout_s));
+  if (result != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    spdlog::warn("the final status was not acknowledged by every reliable reader within {} s", ack_timeout_s);
+  }
+}
+
+std::string StatusPublisher::pairText(int pair, int body_a) const {
+  if (pair >= 0 && pair < static_cast<int>(model_.pairs.size())) {
+    const core::CollisionPair& p = model_.pairs[static_cast<std::size_t>(pair)];
+    const std::string& a = model_.robot_bodies[static_cast<std::size_t>(p.body_a)].name;
+    const std::string& b = p.kind == core::PairKind::kObstacle
+                               ? model_.obstacles[static_cast<std::size_t>(p.body_b)].name
+                               : model_.robot_bodies[static_cast<std::size_t>(p.body_b)].name;
+    return a + " - " + b;
+  }
+  if (body_a >= 0 && body_a < static_cast<int>(model_.robot_bodies.size())) {
+    return model_.robot_bodies[static_cast<std::size_t>(body_a)].name + " - octomap";
+  }
+  return "";  // a lower bound: nothing within the report range
+}
+
+void StatusPublisher::publishOnce() {
+  ControlLoop* loop = loop_.load(std::memory_order_acquire);
+  const std::int64_t now = realtimeNs();
+  status_.header().stamp().sec(static_cast<std::int32_t>(now / kNanosPerSecond));
+  status_.header().stamp().nanosec(static_cast<std::uint32_t>(now % kNanosPerSecond));
+  status_.header().frame_id(scene_frame_);
+  status_.deadline_miss_count(counters_.pose_deadline_misses ? counters_.pose_deadline_misses() : 0);
+  status_.command_deadline_miss_count(counters_.command_deadline_misses ? counters_.command_deadline_misses() : 0);
+  status_.rejected_input_count(rejections_.count());
+  RejectionRecord rejection;
+  if (rejections_.last(rejection)) {
+    status_.last_rejected_input(rejection.input);
+    status_.last_rejection_reason(rejection.reason);
+  }
+  if (loop == nullptr) {
+    status_.state(static_cast<std::uint8_t>(NodeState::kStarting));
+    std::lock_guard<std::mutex> lock(phase_mutex_);
+    status_.hold_reason(startup_phase_);
+    status_.map_age_s(-1.0);
+  } else {
+    loop->snapshots().update();
+    const LoopSnapshot& snapshot = loop->snapshots().front();
+    status_.state(static_cast<std::uint8_t>(snapshot.state));
+    for (int c = 0; c < snapshot.chain_count && c < static_cast<int>(status_.chains().size()); ++c) {
+      const ChainSnapshot& chain = snapshot.chains[static_cast<std::size_t>(c)];
+      cdik_msgs::msg::dds_::ChainStatus_& out = status_.chains()[static_cast<std::size_t>(c)];
+      out.min_distance(chain.report.min_distance);
+      out.closest_pair(pairText(chain.report.closest_pair, chain.report.closest_body_a));
+      out.constraints_active(chain.report.constraints_active);
+      out.contact_count(static_cast<std::uint32_t>(chain.report.contact_count));
+      out.pgs_iterations(static_cast<std::uint32_t>(snapshot.pgs_iterations));
+      out.pgs_residual(snapshot.pgs_residual);
+      out.min_self_distance(chain.report.min_self_distance);
+      out.closest_self_pair(pairText(chain.report.closest_self_pair, -1));
+      out.target_valid(chain.target_valid);
+      out.position_error_m(chain.position_error_m);
+      out.orientation_error_rad(chain.orientation_error_rad);
+    }
+    status_.ik_time_us(snapshot.ik_time_us);
+    status_.cds_time_us(snapshot.cds_time_us);
+    status_.cycle_time_us(snapshot.cycle_time_us);
+    status_.publish_time_us(snapshot.publish_time_us);
+    status_.cycle_count(snapshot.cycle);
+    status_.overrun_count(snapshot.overruns);
+    status_.map_age_s(snapshot.map_age_s);
+    status_.step_status(core::toString(snapshot.step_status));
+    std::string hold = toString(snapshot.hold_reason);
+    if (snapshot.hold_reason == HoldReason::kPoseTimeout) {
+      char text[64];
+      std::snprintf(text, sizeof(text), " (%g ms)", snapshot.hold_timeout_s * 1e3);
+      hold += text;
+    }
+    status_.hold_reason(hold);
+    status_.wakeup_jitter_p99_us(loop->wakeupLateness().percentile(0.99));
+    status_.wakeup_jitter_max_us(loop->wakeupLateness().max());
+  }
+  if (!writer_->write(&status_)) spdlog::warn("/cdik/status: write() failed");
+
+  // Deadline misses of the operator's poses, summarised at most once a second.
+  const std::uint64_t misses = status_.deadline_miss_count();
+  const std::int64_t mono = monotonicNs();
+  if (misses != pose_deadline_misses_logged_ && mono - deadline_log_ns_ > kNanosPerSecond) {
+    spdlog::warn("operator pose deadline missed {} times so far ({} since the last report)", misses,
+                 misses - pose_deadline_misses_logged_);
+    pose_deadline_misses_logged_ = misses;
+    deadline_log_ns_ = mono;
+  }
+}
+
+void StatusPublisher::drainEvents() {
+  ControlLoop* loop = loop_.load(std::memory_order_acquire);
+  if (loop == nullptr) return;
+  LoopEvent event;
+  const double period_us = nsToMicros(loop->periodNs());
+  while (loop->events().pop(event)) {
+    switch (event.kind) {
+      case LoopEvent::Kind::kStarted:
+        spdlog::info("loop running, period {:.0f} us", period_us);
+        break;
+      case LoopEvent::Kind::kStateChange:
+        spdlog::info("cycle {}: state {} -> {}{}{}", event.cycle, toString(static_cast<NodeState>(event.from)),
+                     toString(static_cast<NodeState>(event.to)), event.hold_reason != 0 ? ": " : "",
+                     toString(static_cast<HoldReason>(event.hold_reason)));
+        break;
+      case LoopEvent::Kind::kOverrun:
+        spdlog::warn(
+            "cycle {}: overrun, {:.0f} us wall / {:.0f} us CPU against a {:.0f} us period, woke {:.0f} us "
+            "late: {}",
+            event.cycle, event.compute_us, event.cpu_us, period_us, event.lateness_us,
+            event.cpu_us > period_us ? "cdik's own compute" : "host stall (preempted or blocked)");
+        break;
+      case LoopEvent::Kind::kLateWakeup: {
+        // Under host load these come in bursts: the first at once, then a count once a second.
+        const std::int64_t now = monotonicNs();
+        ++late_wakeups_logged_;
+        if (now - late_wakeup_log_ns_ > kNanosPerSecond) {
+          spdlog::warn("cycle {}: woke {:.0f} us late (host stall, not cdik's compute); {} late wake-ups so far",
+                       event.cycle, event.lateness_us, late_wakeups_logged_);
+          late_wakeup_log_ns_ = now;
+        }
+        break;
+      }
+      case LoopEvent::Kind::kStepStatusChange: {
+        // PGS hitting its cap flickers cycle to cycle: the first change at once, then a count once a second.
+        const std::int64_t now = monotonicNs();
+        ++step_changes_;
+        if (now - step_change_log_ns_ > kNanosPerSecond) {
+          spdlog::info("cycle {}: motion core {} -> {} ({} changes so far)", event.cycle,
+                       core::toString(static_cast<core::StepStatus>(event.from)),
+                       core::toString(static_cast<core::StepStatus>(event.to)), step_changes_);
+          step_change_log_ns_ = now;
+        }
+        break;
+      }
+      case LoopEvent::Kind::kConfigAdopted:
+        spdlog::info("cycle {}: new controller parameters in use", event.cycle);
+        break;
+    }
+  }
+}
+
+void StatusPublisher::drainTiming() {
+  ControlLoop* loop = loop_.load(std::memory_order_acquire);
+  if (loop == nullptr) return;
+  TimingRecord record;
+  while (loop->timing().pop(record)) {
+    if (!timing_csv_.is_open()) continue;
+    char line[256];
+    std::snprintf(line, sizeof(line), "%llu,%.6f,%.1f,%.1f,%.1f,%.1f,%.1f,%s,%s,%s\n",
+                  static_cast<unsigned long long>(record.cycle), nsToSeconds(record.wake_ns), record.lateness_us,
+                  record.step_us, record.publish_us, record.cycle_us, record.cpu_us, triggerName(record.trigger),
+                  toString(static_cast<NodeState>(record.state)),
+                  core::toString(static_cast<core::StepStatus>(record.step_status)));
+    timing_csv_ << line;
+  }
+  if (timing_csv_.is_open()) timing_csv_.flush();
+}
+
+}  // namespace cdik::node

@@ -1,0 +1,43 @@
+# cdik node tests. Unit tests (gtest): config validation, pose checks, the lock-free handoffs, the loop's
+# safety behaviour and allocation-freedom on the real motion core, the QoS profiles as Fast DDS reads them.
+# Process tests (pytest, venv): the real node, operator and listener executables over real Fast DDS.
+
+cdik_add_gtest(cdik_node_tests
+  SOURCES test_node_config.cpp test_pose_validation.cpp test_realtime_primitives.cpp test_config_and_names.cpp
+          test_qos_profiles.cpp test_control_loop.cpp test_dds_endpoints.cpp
+  LIBS cdik_node_lib cdik_tools
+  LABELS node)
+
+# Its own executable: it interposes malloc for the whole process.
+cdik_add_gtest(cdik_node_allocation_tests SOURCES test_control_loop_allocation.cpp LIBS cdik_node_lib cdik_tools)
+
+# The QoS XML against Fast DDS 2.9.1's schema (skipped when ../shared is absent).
+add_test(NAME cdik_node_qos_xsd
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_qos_xsd.sh" "${CDIK_SHARED_DIR}" "${PROJECT_SOURCE_DIR}/qos")
+set_tests_properties(cdik_node_qos_xsd PROPERTIES SKIP_RETURN_CODE 77 LABELS "unit")
+
+# Test helper for the obstacle seam.
+add_executable(cdik_node_test_map_publisher map_publisher.cpp ../apps/app_support.cpp)
+cdik_strict_warnings(cdik_node_test_map_publisher)
+target_link_libraries(cdik_node_test_map_publisher PRIVATE cdik_node_lib CLI11::CLI11)
+
+set(cdik_node_process_cases
+  test_commands_at_125_hz
+  test_pose_trigger_follows_the_poses
+  test_hold_on_missed_deadline_and_resume
+  test_every_rejection_is_on_the_status_topic
+  test_clean_shutdown_with_final_zero_velocity
+  test_stop_during_start_up
+  test_config_validation_errors
+  test_bimanual_joint_names_are_unique
+  test_maps_refused_until_obstacle_ingestion_lands)
+foreach(case IN LISTS cdik_node_process_cases)
+  add_test(NAME cdik_node_process.${case}
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"
+            "${CMAKE_CURRENT_SOURCE_DIR}/test_node_processes.py" "${case}")
+  set_tests_properties(cdik_node_process.${case} PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 90
+    LABELS "integration"
+    ENVIRONMENT "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_MAP_PUBLISHER_EXE=$<TARGET_FILE:cdik_node_test_map_publisher>;CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()

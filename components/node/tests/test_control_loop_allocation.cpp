@@ -1,0 +1,176 @@
+// The loop's cycle allocates nothing: malloc and friends are interposed for this test executable and count
+// the calls made by the thread under test while it runs cycles along the circumnavigation (constraints active).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdio>
+
+#include "loop_test_support.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t count, std::size_t size);
+void* __libc_realloc(void* pointer, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+
+__attribute__((tls_model("initial-exec"))) thread_local bool g_counting = false;
+std::atomic<long> g_allocations{0};
+
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t count, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  if (g_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, size);
+  return *out == nullptr ? 12 /* ENOMEM */ : 0;
+}
+}
+
+namespace cdik::node {
+namespace {
+
+using testing::LoopFixture;
+using testing::ur10eBox;
+
+class CountAllocations {
+ public:
+  CountAllocations() : start_(g_allocations.load()) { g_counting = true; }
+  ~CountAllocations() { g_counting = false; }
+  long count() const { return g_allocations.load() - start_; }
+
+ private:
+  long start_;
+};
+
+TEST(ControlLoopAllocation, TheCounterSeesAllocations) {
+  CountAllocations counter;
+  auto* leak_check = new std::vector<int>(100);
+  delete leak_check;
+  EXPECT_GE(counter.count(), 2);
+}
+
+TEST(ControlLoopAllocation, CyclesAllocateNothing) {
+  LoopFixture f;
+  const auto& path = ur10eBox().path;
+  std::int64_t now = 1'000'000'000'000LL;
+  // Warm-up cycles outside the count (first-use paths).
+  for (int k = 0; k < 20; ++k, now += 8'000'000) {
+    f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);
+    f.loop.runCycle(now, CycleTrigger::kTimer, now);
+  }
+  long step_only = 0;
+  {
+    // What the motion core allocates on its own (for the diagnosis if the next count is not 0).
+    core::Workspace workspace(ur10eBox().model);
+    core::StepInput input;
+    core::StepOutput output;
+    input.q = ur10eBox().q_start;
+    input.qd = core::SceneVector::Zero(ur10eBox().model.total_dof);
+    CountAllocations counter;
+    for (int k = 20; k < 600; ++k) {
+      input.targets[0] = {path[static_cast<std::size_t>(k)].X_ST, true};
+      core::step(ur10eBox().model, ur10eBox().scene.config, workspace, input, output);
+      input.q = output.q_command;
+      input.qd = output.qd_command;
+    }
+    step_only = counter.count();
+  }
+  CountAllocations counter;
+  for (int k = 20; k < 600; ++k, now += 8'000'000) {
+    f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);  // the producer side, same thread here
+    f.loop.runCycle(now, CycleTrigger::kTimer, now);
+  }
+  // A missed deadline and the hold take the same path without a target.
+  for (int k = 0; k < 50; ++k, now += 8'000'000) f.loop.runCycle(now, CycleTrigger::kWatchdog, now);
+  f.loop.publishFinalCommand();
+  const long cycles = counter.count();
+  EXPECT_EQ(cycles, 0) << "580 tracking + 50 holding cycles allocated " << cycles
+                       << " times; the motion core's step() alone allocated " << step_only << " times";
+}
+
+}  // namespace
+}  // namespace cdik::node
+
+// What Fast DDS's write() of the loop's preallocated JointState does on the heap, after warm-up, with a reader
+// in another participant of this process (samples go through the transports, not intra-process delivery).
+#include "cdik/node/command_writer.hpp"
+#include "cdik/node/dds_support.hpp"
+#include "cdik/node/joint_naming.hpp"
+#include "sensor_msgs/msg/JointStatePubSubTypes.h"
+
+#include <unistd.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace cdik::node {
+namespace {
+
+class DdsCommandWrite : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(DdsCommandWrite, AllocatesNothingAfterWarmUp) {
+  namespace fdds = eprosima::fastdds::dds;
+  dds::loadQosFile(std::string(CDIK_SOURCE_DIR) + "/qos/cdik_qos.xml");
+  const int domain = 170 + static_cast<int>(getpid() % 40);
+  fdds::DomainParticipant* writer_side = dds::createParticipant(domain, GetParam(), "alloc_writer");
+  fdds::DomainParticipant* reader_side = dds::createParticipant(domain, GetParam(), "alloc_reader");
+  fdds::TypeSupport type_w(new sensor_msgs::msg::dds_::JointState_PubSubType());
+  fdds::TypeSupport type_r(new sensor_msgs::msg::dds_::JointState_PubSubType());
+  fdds::Publisher* publisher = dds::createPublisher(writer_side);
+  fdds::Subscriber* subscriber = dds::createSubscriber(reader_side);
+  fdds::DataWriter* writer =
+      dds::createWriter(publisher, dds::createTopic(writer_side, "/alloc/joint_command", type_w),
+                        dds::writerQos(publisher, "cdik_command_writer", 0.012), "cdik_command_writer");
+  dds::createReader(subscriber, dds::createTopic(reader_side, "/alloc/joint_command", type_r),
+                    dds::readerQos(subscriber, "cdik_command_reader", 0.012), "cdik_command_reader");
+  fdds::PublicationMatchedStatus matched;
+  for (int i = 0; i < 10000; ++i) {  // wait for the match (up to 10 s)
+    writer->get_publication_matched_status(matched);
+    if (matched.current_count > 0) break;
+    usleep(1000);
+  }
+  ASSERT_GT(matched.current_count, 0) << "the reader did not match";
+  const auto names = sceneJointNames(ur10eBox().model, JointNamePrefix::kAuto);
+  CommandWriter sink(writer, nullptr, names, ControllerInterface::kPosition);
+  const core::SceneVector q = ur10eBox().q_start;
+  const core::SceneVector qd = core::SceneVector::Zero(q.size());
+  for (int i = 0; i < 200; ++i) sink.publishCommand(q, qd, i);
+  long allocations = 0;
+  {
+    CountAllocations counter;
+    for (int i = 0; i < 500; ++i) sink.publishCommand(q, qd, i);
+    allocations = counter.count();
+  }
+  dds::deleteParticipant(writer_side);
+  dds::deleteParticipant(reader_side);
+  EXPECT_EQ(allocations, 0) << GetParam() << ": 500 writes of the preallocated JointState allocated " << allocations
+                            << " times";
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, DdsCommandWrite,
+                         ::testing::Values("cdik_participant", "cdik_participant_shm", "cdik_participant_udp"));
+
+}  // namespace
+}  // namespace cdik::node

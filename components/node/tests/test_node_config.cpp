@@ -1,0 +1,148 @@
+// The node config: defaults, the documented example, and that every kind of mistake is refused with a
+// message naming the field, the value and what is allowed.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cdik/node/node_config.hpp"
+
+namespace cdik::node {
+namespace {
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseNodeConfig(yaml, "test.yaml", ".");
+  } catch (const NodeConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+void expectError(const std::string& yaml, const std::vector<std::string>& fragments) {
+  const std::string message = errorOf(yaml);
+  ASSERT_FALSE(message.empty()) << "accepted:\n" << yaml;
+  for (const std::string& fragment : fragments) {
+    EXPECT_NE(message.find(fragment), std::string::npos) << "'" << fragment << "' not in: " << message;
+  }
+}
+
+TEST(NodeConfig, DefaultsAreTheDocumentedOnes) {
+  const NodeConfig config = defaultNodeConfig();
+  EXPECT_EQ(config.scene, "ur10e_box");
+  EXPECT_EQ(config.loop.trigger, LoopTrigger::kTimer);
+  EXPECT_EQ(config.state.source, StateSource::kInternal);
+  EXPECT_DOUBLE_EQ(config.qos.deadline_allowance, 0.004);
+  EXPECT_DOUBLE_EQ(config.status.rate, 25.0);
+  EXPECT_EQ(targetPoseTopic(config, "arm"), "/arm/target_pose");
+}
+
+TEST(NodeConfig, EmptyFileGivesTheDefaults) {
+  const NodeConfig config = parseNodeConfig("", "empty.yaml", ".");
+  EXPECT_EQ(config.topics.joint_command, "/cdik/joint_command");
+  EXPECT_EQ(config.source, "empty.yaml");
+}
+
+TEST(NodeConfig, TheDeployExampleLoadsAndMatchesTheDefaults) {
+  const NodeConfig config = loadNodeConfig(std::string(CDIK_SOURCE_DIR) + "/deploy/cdik.yaml");
+  const NodeConfig defaults = defaultNodeConfig();
+  EXPECT_EQ(config.scene, defaults.scene);
+  EXPECT_EQ(config.topics.status, defaults.topics.status);
+  EXPECT_EQ(config.qos.pose_reader, defaults.qos.pose_reader);
+  EXPECT_EQ(config.loop.trigger, defaults.loop.trigger);
+  EXPECT_DOUBLE_EQ(config.input.max_pose_age, defaults.input.max_pose_age);
+  EXPECT_DOUBLE_EQ(config.parameters.at("hold_timeout"), 0.012);
+}
+
+TEST(NodeConfig, ReadsEveryKindOfField) {
+  const NodeConfig config = parseNodeConfig(R"(
+scene: bimanual_ur5
+node: {name: cdik_two, namespace: /robots}
+dds: {domain_id: 42, participant_profile: cdik_participant_shm}
+topics:
+  target_pose: /teleop/{chain}/pose
+  chains: {left: {target_pose: /left_hand}}
+  octomap_full_enabled: true
+loop: {trigger: pose, sched_fifo: true, sched_priority: 90, cpu: 1, mlockall: true}
+state: {source: joint_states, timeout: 0.05}
+startup: {joint_states_wait: 1.5, ik_first_pose: false, first_pose_wait: 0}
+input: {max_pose_age: 0, quaternion_tolerance: 0.01}
+command: {joint_name_prefix: chain, stamp: target}
+controller_output: {enabled: true, topic: /fvc/commands, interface: velocity}
+status: {rate: 10}
+obstacles: {enabled: false, on_stale: hold}
+logging: {level: debug, timing_csv: /tmp/t.csv}
+parameters: {clearance: 0.02, pgs_max_iterations: 50}
+)",
+                                            "full.yaml", ".");
+  EXPECT_EQ(config.scene, "bimanual_ur5");
+  EXPECT_EQ(config.node.name, "cdik_two");
+  EXPECT_EQ(config.dds.domain_id, 42);
+  EXPECT_EQ(targetPoseTopic(config, "left"), "/left_hand");
+  EXPECT_EQ(targetPoseTopic(config, "right"), "/teleop/right/pose");
+  EXPECT_TRUE(config.topics.octomap_full_enabled);
+  EXPECT_EQ(config.loop.trigger, LoopTrigger::kPose);
+  EXPECT_EQ(config.loop.sched_priority, 90);
+  EXPECT_EQ(config.state.source, StateSource::kJointStates);
+  EXPECT_FALSE(config.startup.ik_first_pose);
+  EXPECT_EQ(config.command.joint_name_prefix, JointNamePrefix::kChain);
+  EXPECT_EQ(config.command.stamp, CommandStamp::kTarget);
+  EXPECT_EQ(config.controller_output.interface, ControllerInterface::kVelocity);
+  EXPECT_EQ(config.obstacles.on_stale, StaleMapPolicy::kHold);
+  EXPECT_EQ(config.logging.level, "debug");
+  EXPECT_DOUBLE_EQ(config.parameters.at("clearance"), 0.02);
+  EXPECT_DOUBLE_EQ(config.parameters.at("pgs_max_iterations"), 50.0);
+}
+
+TEST(NodeConfig, UnknownFieldsNameTheFieldAndWhatIsAllowed) {
+  expectError("loop: {rate_hz: 3}\n", {"test.yaml", "loop.rate_hz", "unknown field", "trigger"});
+  expectError("lop: {}\n", {"lop", "unknown field", "loop"});
+}
+
+TEST(NodeConfig, ChoicesNameTheValueAndTheAllowedOnes) {
+  expectError("loop: {trigger: sometimes}\n", {"loop.trigger", "'sometimes'", "timer, pose"});
+  expectError("state: {source: encoders}\n", {"state.source", "'encoders'", "internal, joint_states"});
+  expectError("command: {joint_name_prefix: slash}\n", {"command.joint_name_prefix", "auto, none, chain"});
+  expectError("obstacles: {on_stale: drop}\n", {"obstacles.on_stale", "'drop'", "keep, hold"});
+  expectError("logging: {level: loud}\n", {"logging.level", "'loud'"});
+  expectError("loop: {mlockall: maybe}\n", {"loop.mlockall", "'maybe'", "true, false"});
+}
+
+TEST(NodeConfig, NumbersNameTheValueAndTheRange) {
+  expectError("status: {rate: 0}\n", {"status.rate", "0 is out of range", "(0, 1000] Hz"});
+  expectError("dds: {domain_id: 300}\n", {"dds.domain_id", "300", "0..232"});
+  expectError("qos: {deadline_allowance: 0.5}\n", {"qos.deadline_allowance", "0.5", "(0, 0.1] s"});
+  expectError("loop: {sched_priority: 0}\n", {"loop.sched_priority", "1..99"});
+  expectError("input: {max_pose_age: -1}\n", {"input.max_pose_age", "-1", "[0, 3600] s"});
+  expectError("state: {timeout: fast}\n", {"state.timeout", "'fast'", "not a finite number"});
+  expectError("dds: {domain_id: 1.5}\n", {"dds.domain_id", "'1.5'", "not an integer"});
+}
+
+TEST(NodeConfig, TopicsMustBeAbsoluteRosNames) {
+  expectError("topics: {joint_command: cdik/joint_command}\n", {"topics.joint_command", "not absolute"});
+  expectError("topics: {status: /cdik//status}\n", {"topics.status", "empty token"});
+  expectError("topics: {status: /cdik/stat-us}\n", {"topics.status", "character '-'"});
+  expectError("topics: {target_pose: \"/{chain}/pose/\"}\n", {"topics.target_pose", "ends with '/'"});
+  expectError("controller_output: {topic: /1controller/commands}\n", {"controller_output.topic", "digit"});
+  EXPECT_EQ(checkRosTopicName("/a/b_c/d1"), "");
+}
+
+TEST(NodeConfig, ParametersAreCheckedAgainstTheControllerTable) {
+  expectError("parameters: {clearance: -1}\n", {"parameters.clearance", "-1"});
+  expectError("parameters: {clearence: 0.01}\n", {"parameters.clearence", "unknown controller parameter", "clearance"});
+  expectError("parameters: {horizon: long}\n", {"parameters.horizon", "'long'", "not a finite number"});
+}
+
+TEST(NodeConfig, FilesMustExist) {
+  expectError("scene: no_such_scene.yaml\n", {"scene", "no_such_scene.yaml", "ur10e_box"});
+  expectError("dds: {qos_file: /nonexistent/qos.xml}\n", {"dds.qos_file", "/nonexistent/qos.xml"});
+  expectError("node: {name: 9lives}\n", {"node.name", "'9lives'"});
+}
+
+TEST(NodeConfig, BadYamlIsAConfigError) {
+  expectError("loop: {trigger: [\n", {"test.yaml", "not valid YAML"});
+  expectError("- a\n- b\n", {"expected a mapping"});
+  EXPECT_THROW(loadNodeConfig("/nonexistent/cdik.yaml"), NodeConfigError);
+}
+
+}  // namespace
+}  // namespace cdik::node

@@ -1,0 +1,322 @@
+"""Multi-process tests of the cdik node: the real cdik_node, cdik-operator and cdik-listener executables as
+separate processes over real Fast DDS (no mocks). Every process waits for matching or for a condition (the
+operator for the node's reader and first command, the listener for the first command, the tests for lines in a
+log); nothing waits a fixed time for discovery. Each test uses its own DDS domain, derived from the pytest
+process id, so parallel ctest runs (-j2) and other builds on the same host do not cross-talk.
+
+Run by ctest (components/node/tests/CMakeLists.txt) with the executables in CDIK_NODE_EXE, CDIK_OPERATOR_EXE,
+CDIK_LISTENER_EXE, CDIK_MAP_PUBLISHER_EXE.
+"""
+
+import json
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+NODE = os.environ.get("CDIK_NODE_EXE", "")
+OPERATOR = os.environ.get("CDIK_OPERATOR_EXE", "")
+LISTENER = os.environ.get("CDIK_LISTENER_EXE", "")
+MAP_PUBLISHER = os.environ.get("CDIK_MAP_PUBLISHER_EXE", "")
+SOURCE_DIR = Path(os.environ.get("CDIK_SOURCE_DIR", Path(__file__).resolve().parents[3]))
+
+pytestmark = pytest.mark.skipif(not (NODE and OPERATOR and LISTENER), reason="executables not given")
+
+TEST_INDEX = {
+    "test_commands_at_125_hz": 0,
+    "test_pose_trigger_follows_the_poses": 1,
+    "test_hold_on_missed_deadline_and_resume": 2,
+    "test_every_rejection_is_on_the_status_topic": 3,
+    "test_clean_shutdown_with_final_zero_velocity": 4,
+    "test_stop_during_start_up": 5,
+    "test_config_validation_errors": 6,
+    "test_bimanual_joint_names_are_unique": 7,
+    "test_maps_refused_until_obstacle_ingestion_lands": 8,
+}
+
+
+def domain_for(name):
+    """A domain id (10..229) from this process and the test: distinct across parallel test processes."""
+    return 10 + (os.getpid() * 11 + TEST_INDEX.get(name, 9)) % 220
+
+
+class Process:
+    def __init__(self, name, args, directory):
+        self.name = name
+        self.stdout_path = directory / f"{name}.stdout"
+        self.stderr_path = directory / f"{name}.stderr"
+        self._stdout = open(self.stdout_path, "w")
+        self._stderr = open(self.stderr_path, "w")
+        self.popen = subprocess.Popen(args, stdout=self._stdout, stderr=self._stderr)
+
+    def output(self):
+        # The child writes the files itself; ours are only its inherited descriptors.
+        return self.stdout_path.read_text() + self.stderr_path.read_text()
+
+    def wait(self, timeout):
+        try:
+            code = self.popen.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.popen.kill()
+            self.popen.wait()
+            raise AssertionError(f"{self.name} did not finish within {timeout} s:\n{self.output()}")
+        return code
+
+    def signal(self, number):
+        self.popen.send_signal(number)
+
+    def stop(self):
+        if self.popen.poll() is None:
+            self.popen.send_signal(signal.SIGTERM)
+            try:
+                self.popen.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.popen.kill()
+                self.popen.wait()
+        self._stdout.close()
+        self._stderr.close()
+
+
+@pytest.fixture
+def run(tmp_path, request):
+    """Starts processes in tmp_path; whatever is still running at the end is stopped (by its own pid)."""
+    started = []
+
+    def start(name, args):
+        process = Process(name, [str(a) for a in args], tmp_path)
+        started.append(process)
+        return process
+
+    start.dir = tmp_path
+    start.domain = domain_for(request.node.name)
+    yield start
+    for process in started:
+        process.stop()
+
+
+def wait_for_text(process, text, timeout):
+    """Polls the process's output until `text` appears (a condition, not a fixed wait)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if text in process.output():
+            return
+        if process.popen.poll() is not None:
+            break
+        time.sleep(0.02)
+    raise AssertionError(f"'{text}' not seen from {process.name} within {timeout} s:\n{process.output()}")
+
+
+def write_config(directory, domain, extra=""):
+    path = directory / "cdik.yaml"
+    path.write_text(f"dds: {{domain_id: {domain}}}\nlogging: {{level: info}}\n{extra}")
+    return path
+
+
+def listener_summary(run, name, *extra):
+    summary = run.dir / f"{name}.json"
+    process = run(name, [LISTENER, "--domain", run.domain, "--summary-json", summary, *extra])
+    return process, summary
+
+
+def finish(process, timeout=40):
+    code = process.wait(timeout)
+    assert code == 0, f"{process.name} exited with {code}:\n{process.output()}"
+
+
+def load(summary):
+    return json.loads(Path(summary).read_text())
+
+
+def test_commands_at_125_hz(run):
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain)])
+    listener, summary = listener_summary(run, "listener", "--duration", "4")
+    operator = run("operator", [OPERATOR, "--domain", run.domain, "--duration", "6"])
+    finish(listener)
+    finish(operator)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    assert 124.0 <= result["rate_hz"] <= 126.0, result
+    assert result["commands"] >= 490, result
+    # A shared host stalls now and then: allow a few gaps over the deadline (12 ms), no more.
+    assert result["gaps_over_deadline"] <= 3, result
+    assert result["joint_names"] == ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
+                                     "wrist_2_joint", "wrist_3_joint"]
+    assert "TRACKING" in result["states"], result
+    assert result["max_velocity"] > 0.0, result
+    assert result["min_distance_m"] >= 0.0, result
+
+
+def test_pose_trigger_follows_the_poses(run):
+    config = write_config(run.dir, run.domain, "loop: {trigger: pose}\n")
+    node = run("node", [NODE, "--config", config])
+    listener, summary = listener_summary(run, "listener", "--duration", "3")
+    operator = run("operator", [OPERATOR, "--domain", run.domain, "--duration", "5"])
+    finish(listener)
+    finish(operator)
+    node.signal(signal.SIGTERM)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    assert 123.0 <= result["rate_hz"] <= 127.0, result
+    assert "TRACKING" in result["states"], result
+    assert "loop pose" in node.output()
+
+
+def test_hold_on_missed_deadline_and_resume(run):
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain)])
+    csv = run.dir / "commands.csv"
+    listener, summary = listener_summary(run, "listener", "--duration", "4", "--csv", csv)
+    # The operator stops publishing for 0.5 s at t = 1.5 s (just after the path starts moving).
+    operator = run("operator", [OPERATOR, "--domain", run.domain, "--duration", "4.5", "--pause-at", "1.5",
+                                "--pause-for", "0.5"])
+    finish(listener)
+    finish(operator)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    states = result["states"]
+    assert "HOLDING" in states, result
+    hold = states.index("HOLDING")
+    assert "TRACKING" in states[:hold] and "TRACKING" in states[hold + 1:], f"no resume: {states}"
+    # Commands never stop during the hold.
+    assert 124.0 <= result["rate_hz"] <= 126.0, result
+    assert result["gaps_over_deadline"] <= 3, result
+    log = node.output()
+    assert "TRACKING -> HOLDING: no operator pose within hold_timeout" in log, log
+    assert "HOLDING -> TRACKING" in log, log
+    # In the middle of the pause the arm has come to rest (the core decelerates it); after it, it moves again.
+    rows = [line.split(",") for line in csv.read_text().splitlines()[1:]]
+    dof = 6
+    def speeds(t0, t1):
+        return [max(abs(float(v)) for v in row[2 + dof:]) for row in rows if t0 <= float(row[0]) <= t1]
+    paused = speeds(1.75, 1.9)
+    assert paused and max(paused) < 1e-3, f"still moving during the hold: {max(paused)}"
+    resumed = speeds(2.1, 2.6)
+    assert resumed and max(resumed) > 1e-3, "not moving after the resume"
+
+
+def test_every_rejection_is_on_the_status_topic(run):
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain)])
+    listener, summary = listener_summary(run, "listener", "--duration", "4.5")
+    injections = ["nan@1.0:0.25", "quaternion@1.5:0.25", "frame@2.0:0.25", "stale@2.5:0.25", "future@3.0:0.25"]
+    args = [OPERATOR, "--domain", run.domain, "--duration", "4.5"]
+    for injection in injections:
+        args += ["--inject", injection]
+    operator = run("operator", args)
+    finish(listener)
+    finish(operator)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    rejections = "\n".join(result["rejections"])
+    for kind in ["not finite", "non-unit quaternion", "unknown frame", "stale stamp", "stamp in the future"]:
+        assert f"/arm/target_pose: {kind}" in rejections, f"'{kind}' not on /cdik/status:\n{rejections}"
+    assert "'odom'" in rejections
+    assert result["rejected_inputs"] >= 5 * 25, result
+    # Bad input never stops the command stream.
+    assert 124.0 <= result["rate_hz"] <= 126.0, result
+    log = node.output()
+    for kind in ["not finite", "non-unit quaternion", "unknown frame", "stale stamp", "stamp in the future"]:
+        assert f"rejected /arm/target_pose: {kind}" in log, f"'{kind}' not in the node's log"
+
+
+def test_clean_shutdown_with_final_zero_velocity(run):
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain)])
+    listener, summary = listener_summary(run, "listener", "--duration", "0")  # until the node stops
+    operator = run("operator", [OPERATOR, "--domain", run.domain, "--duration", "30"])
+    # Wait until the arm is moving along the path (1 s dwell, then motion), then stop the node mid-motion.
+    wait_for_text(node, "state STARTING -> TRACKING", 30)
+    wait_for_text(listener, "first command received", 30)
+    deadline = time.monotonic() + 2.5
+    while time.monotonic() < deadline and node.popen.poll() is None:
+        time.sleep(0.05)
+    node.signal(signal.SIGTERM)
+    assert node.wait(15) == 0, node.output()
+    finish(listener)
+    operator.stop()
+    result = load(summary)
+    assert result["stopped_seen"], result
+    assert result["states"][-1] == "STOPPED", result
+    assert result["max_velocity"] > 1e-3, "the arm was not moving when stopped"
+    assert result["final_velocity_max_abs"] == 0.0, result
+    log = node.output()
+    assert "final zero-velocity command written" in log, log
+    assert "DDS entities deleted" in log, log
+    assert "[error]" not in log and "[critical]" not in log, log
+
+
+def test_stop_during_start_up(run):
+    # Nobody publishes poses: the node waits for them (startup.first_pose_wait); a SIGINT ends it cleanly.
+    config = write_config(run.dir, run.domain, "startup: {first_pose_wait: 60}\n")
+    node = run("node", [NODE, "--config", config])
+    wait_for_text(node, "DDS participant", 20)
+    node.signal(signal.SIGINT)
+    assert node.wait(10) == 0, node.output()
+    assert "stop requested during start-up" in node.output()
+
+
+CONFIG_ERRORS = [
+    ("loop: {trigger: sometimes}\n", ["loop.trigger", "'sometimes'", "timer, pose"]),
+    ("status: {rate: 0}\n", ["status.rate", "0 is out of range", "(0, 1000] Hz"]),
+    ("dds: {domain_id: 300}\n", ["dds.domain_id", "300", "0..232"]),
+    ("topics: {joint_command: cdik/joint_command}\n", ["topics.joint_command", "not absolute"]),
+    ("parameters: {clearance: -1}\n", ["parameters.clearance", "-1", "range"]),
+    ("loop: {rate_hz: 3}\n", ["loop.rate_hz", "unknown field"]),
+    ("topics: {chains: {leftarm: {target_pose: /x}}}\n", ["topics.chains.leftarm", "no chain 'leftarm'", "arm"]),
+    ("parameters: {hold_timeout: 0.001}\n", ["parameters.hold_timeout", "shorter than the loop period"]),
+    ("qos: {pose_reader: no_such_profile}\n", ["no_such_profile"]),
+]
+
+
+def test_config_validation_errors(run):
+    for index, (yaml, fragments) in enumerate(CONFIG_ERRORS):
+        path = run.dir / f"bad{index}.yaml"
+        prefix = "" if yaml.startswith("dds:") else f"dds: {{domain_id: {run.domain}}}\n"
+        path.write_text(prefix + yaml)
+        node = run(f"node{index}", [NODE, "--config", path, "--check-config"])
+        code = node.wait(30)
+        output = node.output()
+        expected = 1 if "no_such_profile" in yaml else 2  # a profile missing from the QoS file is a DDS error
+        assert code == expected, f"{yaml!r}: exit {code}\n{output}"
+        for fragment in fragments:
+            assert fragment in output, f"{yaml!r}: '{fragment}' not in:\n{output}"
+    # The documented example is valid.
+    node = run("example", [NODE, "--config", SOURCE_DIR / "deploy" / "cdik.yaml", "--check-config",
+                           "--domain", run.domain])
+    assert node.wait(30) == 0, node.output()
+
+
+def test_bimanual_joint_names_are_unique(run):
+    config = write_config(run.dir, run.domain, "scene: bimanual_ur5\nstartup: {first_pose_wait: 0}\n")
+    node = run("node", [NODE, "--config", config])
+    listener, summary = listener_summary(run, "listener", "--duration", "1")
+    finish(listener)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    names = result["joint_names"]
+    assert len(names) == 12 and len(set(names)) == 12, names
+    assert names[0] == "left_shoulder_pan_joint" and names[6] == "right_shoulder_pan_joint", names
+    assert result["states"] == ["STARTING"], result  # no operator: the default postures, no targets
+
+
+def test_maps_refused_until_obstacle_ingestion_lands(run):
+    # The seam: maps reach the node's ObstacleSink; the default one refuses them with a reason on /cdik/status.
+    # When components/obstacles lands this becomes "a map that blocks the path changes the commands".
+    if not MAP_PUBLISHER:
+        pytest.skip("no map publisher")
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain, "startup: {first_pose_wait: 0}\n")])
+    listener, summary = listener_summary(run, "listener", "--duration", "3")
+    wait_for_text(listener, "first command received", 30)
+    publisher = run("maps", [MAP_PUBLISHER, "--domain", run.domain, "--count", "3", "--bytes", "100000"])
+    finish(publisher)
+    finish(listener)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    result = load(summary)
+    rejections = "\n".join(result["rejections"])
+    assert "/octomap_binary: obstacle ingestion not built (100000-byte map)" in rejections, rejections
+    assert result["rejected_inputs"] >= 1, result

@@ -1,0 +1,102 @@
+// qos/cdik_qos.xml as Fast DDS itself reads it: every profile the node and the tools use exists with the QoS
+// its README states, durations are what they claim (a fractional <sec> would silently be 0), and the
+// participant profiles build their transports.
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/attributes/SubscriberAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include "cdik/node/dds_support.hpp"
+#include "cdik/node/node_config.hpp"
+
+namespace cdik::node {
+namespace {
+
+using eprosima::fastrtps::xmlparser::XMLP_ret;
+using eprosima::fastrtps::xmlparser::XMLProfileManager;
+namespace rtps = eprosima::fastrtps;
+
+class QosProfiles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { dds::loadQosFile(std::string(CDIK_SOURCE_DIR) + "/qos/cdik_qos.xml"); }
+
+  static rtps::PublisherAttributes writer(const std::string& name) {
+    rtps::PublisherAttributes attributes;
+    EXPECT_EQ(XMLProfileManager::fillPublisherAttributes(name, attributes, false), XMLP_ret::XML_OK) << name;
+    return attributes;
+  }
+  static rtps::SubscriberAttributes reader(const std::string& name) {
+    rtps::SubscriberAttributes attributes;
+    EXPECT_EQ(XMLProfileManager::fillSubscriberAttributes(name, attributes, false), XMLP_ret::XML_OK) << name;
+    return attributes;
+  }
+};
+
+constexpr double kDeadline = 0.012;  // 8 ms loop period + 4 ms allowance
+
+TEST_F(QosProfiles, PeriodicStreamsAreKeepLastOneWithTheDerivedDeadline) {
+  for (const char* name : {"cdik_pose_writer", "cdik_pose_reliable_writer", "cdik_command_writer",
+                           "cdik_command_reliable_writer", "cdik_controller_writer"}) {
+    const auto attributes = writer(name);
+    EXPECT_EQ(attributes.topic.historyQos.kind, eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS) << name;
+    EXPECT_EQ(attributes.topic.historyQos.depth, 1) << name;
+    EXPECT_EQ(attributes.qos.m_deadline.period.seconds, 0) << name;
+    EXPECT_EQ(attributes.qos.m_deadline.period.nanosec, 12'000'000u) << name;
+    EXPECT_EQ(attributes.qos.m_durability.kind, eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS) << name;
+  }
+  for (const char* name :
+       {"cdik_pose_reader", "cdik_pose_reliable_reader", "cdik_command_reader", "cdik_command_reliable_reader"}) {
+    const auto attributes = reader(name);
+    EXPECT_EQ(attributes.topic.historyQos.depth, 1) << name;
+    EXPECT_DOUBLE_EQ(dds::toSeconds(attributes.qos.m_deadline.period), kDeadline) << name;
+  }
+  EXPECT_DOUBLE_EQ(dds::derivedDeadline(1.0 / 125.0, defaultNodeConfig().qos.deadline_allowance), kDeadline);
+}
+
+TEST_F(QosProfiles, ReliabilityAsDocumented) {
+  using eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+  using eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  EXPECT_EQ(writer("cdik_pose_writer").qos.m_reliability.kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(reader("cdik_pose_reader").qos.m_reliability.kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(writer("cdik_pose_reliable_writer").qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(writer("cdik_command_writer").qos.m_reliability.kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(writer("cdik_command_reliable_writer").qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(writer("cdik_controller_writer").qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(writer("cdik_status_writer").qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(reader("cdik_status_reader").qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(reader("cdik_joint_states_reader").qos.m_reliability.kind, BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(dds::toSeconds(reader("cdik_pose_reader_no_deadline").qos.m_deadline.period),
+            dds::toSeconds(rtps::c_TimeInfinite));
+}
+
+TEST_F(QosProfiles, ObstacleMapsAreReliableTransientLocalKeepLastOne) {
+  for (const char* name : {"cdik_obstacle_reader"}) {
+    const auto attributes = reader(name);
+    EXPECT_EQ(attributes.qos.m_reliability.kind, eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS);
+    EXPECT_EQ(attributes.qos.m_durability.kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+    EXPECT_EQ(attributes.topic.historyQos.depth, 1);
+  }
+  const auto map_writer = writer("cdik_obstacle_writer");
+  EXPECT_EQ(map_writer.qos.m_durability.kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(reader("cdik_obstacle_reader_volatile").qos.m_durability.kind,
+            eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS);
+}
+
+TEST_F(QosProfiles, ParticipantProfilesBuildTheirTransports) {
+  const int domain = 200 + static_cast<int>(getpid() % 30);
+  for (const char* profile : {"cdik_participant", "cdik_participant_shm", "cdik_participant_udp"}) {
+    auto* participant = dds::createParticipant(domain, profile, "cdik_qos_test");
+    ASSERT_NE(participant, nullptr) << profile;
+    eprosima::fastdds::dds::DomainParticipantQos qos;
+    participant->get_qos(qos);
+    EXPECT_FALSE(qos.transport().use_builtin_transports) << profile;
+    EXPECT_EQ(qos.transport().user_transports.size(), std::string(profile) == "cdik_participant" ? 2u : 1u) << profile;
+    dds::deleteParticipant(participant);
+  }
+  EXPECT_THROW(dds::createParticipant(domain, "no_such_profile", "x"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace cdik::node

@@ -1,0 +1,178 @@
+// The lock-free handoffs between threads: latest-value slots, the event ring, the loop wake-up, the
+// latency histogram.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+
+#include "cdik/node/clock.hpp"
+#include "cdik/node/event_ring.hpp"
+#include "cdik/node/latency_histogram.hpp"
+#include "cdik/node/latest_value_slot.hpp"
+#include "cdik/node/loop_wakeup.hpp"
+
+namespace cdik::node {
+namespace {
+
+TEST(LatestValueSlot, HandsOverTheNewestValueOnce) {
+  LatestValueSlot<int> slot(-1);
+  EXPECT_FALSE(slot.update());
+  EXPECT_EQ(slot.front(), -1);
+  slot.publish(1);
+  slot.publish(2);  // overwrites the unconsumed 1
+  EXPECT_TRUE(slot.hasFresh());
+  EXPECT_TRUE(slot.update());
+  EXPECT_EQ(slot.front(), 2);
+  EXPECT_FALSE(slot.update());
+  EXPECT_EQ(slot.front(), 2);  // the last value stays
+}
+
+// A value the producer writes in two halves: a consumer that ever sees the halves disagree has read a torn value.
+struct Pair {
+  std::uint64_t a = 0;
+  std::uint64_t b = 0;
+  char padding[200] = {};
+};
+
+TEST(LatestValueSlot, ConcurrentValuesAreNeverTornAndNeverGoBack) {
+  SharedLatestValueSlot<Pair> slot;
+  std::atomic<bool> done{false};
+  constexpr std::uint64_t kValues = 200000;
+  std::thread producer_a([&] {
+    for (std::uint64_t i = 1; i <= kValues; i += 2)
+      slot.publishWith([&](Pair& p) {
+        p.a = i;
+        p.b = i;
+      });
+  });
+  std::thread producer_b([&] {
+    for (std::uint64_t i = 2; i <= kValues; i += 2)
+      slot.publishWith([&](Pair& p) {
+        p.a = i;
+        p.b = i;
+      });
+  });
+  std::uint64_t seen = 0;
+  std::uint64_t torn = 0;
+  std::thread consumer([&] {
+    while (!done.load()) {
+      if (slot.update()) {
+        ++seen;
+        if (slot.front().a != slot.front().b) ++torn;
+      }
+    }
+  });
+  producer_a.join();
+  producer_b.join();
+  done.store(true);
+  consumer.join();
+  EXPECT_EQ(torn, 0u);
+  EXPECT_GT(seen, 0u);
+}
+
+TEST(LatestValueSlot, SingleProducerValuesOnlyMoveForward) {
+  LatestValueSlot<Pair> slot;
+  std::atomic<bool> done{false};
+  std::thread producer([&] {
+    for (std::uint64_t i = 1; i <= 300000; ++i) {
+      slot.back().a = i;
+      slot.back().b = i;
+      slot.publish();
+    }
+    done.store(true);
+  });
+  std::uint64_t last = 0;
+  bool backwards = false;
+  bool torn = false;
+  while (!done.load() || slot.hasFresh()) {
+    if (!slot.update()) continue;
+    const Pair& value = slot.front();
+    torn = torn || value.a != value.b;
+    backwards = backwards || value.a < last;
+    last = value.a;
+  }
+  producer.join();
+  EXPECT_FALSE(torn);
+  EXPECT_FALSE(backwards);
+  EXPECT_EQ(last, 300000u);
+}
+
+TEST(EventRing, KeepsOrderAndCountsWhatItDrops) {
+  EventRing<int, 4> ring;
+  for (int i = 0; i < 6; ++i) ring.push(i);
+  EXPECT_EQ(ring.dropped(), 2u);
+  int value = -1;
+  for (int expected = 0; expected < 4; ++expected) {
+    ASSERT_TRUE(ring.pop(value));
+    EXPECT_EQ(value, expected);
+  }
+  EXPECT_FALSE(ring.pop(value));
+  EXPECT_TRUE(ring.push(9));
+  EXPECT_TRUE(ring.pop(value));
+  EXPECT_EQ(value, 9);
+}
+
+TEST(EventRing, ConcurrentProducerAndConsumer) {
+  EventRing<std::uint64_t, 64> ring;
+  constexpr std::uint64_t kCount = 100000;
+  std::thread producer([&] {
+    for (std::uint64_t i = 0; i < kCount; ++i) {
+      while (!ring.push(i)) std::this_thread::yield();
+    }
+  });
+  std::uint64_t expected = 0;
+  std::uint64_t value = 0;
+  while (expected < kCount) {
+    if (ring.pop(value)) {
+      ASSERT_EQ(value, expected);
+      ++expected;
+    }
+  }
+  producer.join();
+}
+
+TEST(LoopWakeup, TimesOutAtTheAbsoluteDeadline) {
+  LoopWakeup wakeup;
+  const std::int64_t start = monotonicNs();
+  const std::int64_t deadline = start + secondsToNs(0.02);
+  EXPECT_FALSE(wakeup.waitUntil(wakeup.sequence(), deadline));
+  const std::int64_t end = monotonicNs();
+  EXPECT_GE(end, deadline);
+  EXPECT_LT(end - deadline, secondsToNs(0.05));  // generous: a shared host
+}
+
+TEST(LoopWakeup, NotifyWakesTheWaiterEarly) {
+  LoopWakeup wakeup;
+  const std::uint32_t seen = wakeup.sequence();
+  std::thread notifier([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    wakeup.notify();
+  });
+  const std::int64_t start = monotonicNs();
+  EXPECT_TRUE(wakeup.waitUntil(seen, start + secondsToNs(5.0)));
+  EXPECT_LT(monotonicNs() - start, secondsToNs(2.0));
+  notifier.join();
+  // A notification before the wait is not lost.
+  const std::uint32_t before = wakeup.sequence();
+  wakeup.notify();
+  EXPECT_TRUE(wakeup.waitUntil(before, monotonicNs() + secondsToNs(5.0)));
+}
+
+TEST(LatencyHistogram, PercentilesFromBuckets) {
+  LatencyHistogram histogram;
+  EXPECT_EQ(histogram.percentile(0.99), 0.0);
+  for (int i = 0; i < 990; ++i) histogram.record(50.4);
+  for (int i = 0; i < 10; ++i) histogram.record(5000.0);
+  EXPECT_EQ(histogram.count(), 1000u);
+  EXPECT_DOUBLE_EQ(histogram.percentile(0.5), 51.0);
+  EXPECT_DOUBLE_EQ(histogram.percentile(0.99), 51.0);
+  EXPECT_DOUBLE_EQ(histogram.percentile(0.999), 5100.0);
+  EXPECT_DOUBLE_EQ(histogram.max(), 5000.0);
+  histogram.record(-3.0);  // clamped into the first bucket
+  histogram.record(1e9);   // overflow bucket
+  EXPECT_DOUBLE_EQ(histogram.percentile(1.0), 100000.0);
+}
+
+}  // namespace
+}  // namespace cdik::node
