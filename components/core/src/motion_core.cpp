@@ -516,6 +516,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
   const int s = ws.contact_count;
   if (s == 0) return pgs;
   const ContactVector JN_qd = ws.J_N * output.qd_command;
+  ws.mu.resize(s);
   bool needed = false;
   for (int k = 0; k < s; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
@@ -523,7 +524,6 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
     needed = needed || ws.eta[k] > 0.0;
     ws.mu[k] = 0.0;
   }
-  ws.mu.resize(s);
   if (!needed) return pgs;
   pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu);
   output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
@@ -584,7 +584,6 @@ Workspace::Workspace(const SceneModel& model)
   }
   M.setZero(kMaxJointsPerChain, kMaxJointsPerChain);
   qd_desired.setZero(model.total_dof);
-  q_at_target_check.setZero(model.total_dof);
   J_N.setZero(kMaxContacts, model.total_dof);
   Winv_JNt.setZero(model.total_dof, kMaxContacts);
   G.setZero(kMaxContacts, kMaxContacts);

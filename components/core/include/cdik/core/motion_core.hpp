@@ -129,7 +129,6 @@ class Workspace {
   std::array<ChainJacobian, kMaxChains> J_tool;
   ChainMatrix M;
   SceneVector qd_desired;
-  SceneVector q_at_target_check;
   fcl::DistanceRequestd request_fast;    ///< GJK without signed distance: allocation-free
   fcl::DistanceResultd result;
   fcl::CollisionRequestd collision_request;  ///< penetration depth of overlapping pairs only
