@@ -1,11 +1,11 @@
 #include "cdik/core/bounding_capsule.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +24,8 @@ std::vector<Eigen::Vector3d> hullPoints(const fcl::CollisionGeometryd& geometry)
     case fcl::GEOM_BOX: {
       const Eigen::Vector3d half = 0.5 * static_cast<const fcl::Boxd&>(geometry).side;
       for (int i = 0; i < 8; ++i) {
-        points.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(), (i & 4) ? half.z() : -half.z());
+        points.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                            (i & 4) ? half.z() : -half.z());
       }
       return points;
     }

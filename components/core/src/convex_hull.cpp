@@ -184,13 +184,12 @@ double pointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
   return (p - (a + vb * denominator * ab + vc * denominator * ac)).norm();
 }
 
-double distanceOutside(const ConvexHull& hull, const std::vector<FacePlane>& planes,
-                       const Eigen::Vector3d& p) {
+double distanceOutside(const ConvexHull& hull, const std::vector<FacePlane>& planes, const Eigen::Vector3d& p) {
   if (maxPlaneDistance(planes, p) <= 0.0) return 0.0;  // inside or on the boundary
   double distance = std::numeric_limits<double>::infinity();
   for (const auto& t : hull.triangles) {
-    distance = std::min(
-        distance, pointTriangleDistance(p, hull.vertices[t[0]], hull.vertices[t[1]], hull.vertices[t[2]]));
+    distance =
+        std::min(distance, pointTriangleDistance(p, hull.vertices[t[0]], hull.vertices[t[1]], hull.vertices[t[2]]));
   }
   return distance;
 }
@@ -198,8 +197,7 @@ double distanceOutside(const ConvexHull& hull, const std::vector<FacePlane>& pla
 // How far the grown hull reaches beyond the original one: max over its vertices of the Euclidean distance to
 // the original hull. Distance to a convex set is a convex function, so this maximum over the vertices is the
 // maximum over the whole grown hull (the one-sided Hausdorff distance).
-double reachBeyond(const ConvexHull& original, const std::vector<FacePlane>& original_planes,
-                   const ConvexHull& grown) {
+double reachBeyond(const ConvexHull& original, const std::vector<FacePlane>& original_planes, const ConvexHull& grown) {
   double reach = 0.0;
   for (const auto& w : grown.vertices) reach = std::max(reach, distanceOutside(original, original_planes, w));
   return reach;
@@ -209,8 +207,7 @@ double reachBeyond(const ConvexHull& original, const std::vector<FacePlane>& ori
 // farthest outside (the insertion order of Quickhull). Adding a point outside a hull adds exactly one vertex
 // (it may swallow others), so the count cannot overshoot max_vertices. Each vertex is offered at most once,
 // so that the loop ends even if qhull judges one a coplanar point (outside by round-off only).
-ConvexHull innerSubsetHull(const std::vector<Eigen::Vector3d>& original, std::size_t max_vertices,
-                           double negligible) {
+ConvexHull innerSubsetHull(const std::vector<Eigen::Vector3d>& original, std::size_t max_vertices, double negligible) {
   // Four well-spread seeds: farthest from the centroid, farthest from that, farthest from their line,
   // farthest from their plane.
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
@@ -227,16 +224,13 @@ ConvexHull innerSubsetHull(const std::vector<Eigen::Vector3d>& original, std::si
   const Eigen::Vector3d a = original[seed0];
   const std::size_t seed1 = argmax([&](const Eigen::Vector3d& v) { return (v - a).squaredNorm(); });
   const Eigen::Vector3d line = (original[seed1] - a).normalized();
-  const std::size_t seed2 =
-      argmax([&](const Eigen::Vector3d& v) { return (v - a).cross(line).squaredNorm(); });
+  const std::size_t seed2 = argmax([&](const Eigen::Vector3d& v) { return (v - a).cross(line).squaredNorm(); });
   const Eigen::Vector3d plane_normal = line.cross(original[seed2] - a).normalized();
-  const std::size_t seed3 =
-      argmax([&](const Eigen::Vector3d& v) { return std::abs(plane_normal.dot(v - a)); });
+  const std::size_t seed3 = argmax([&](const Eigen::Vector3d& v) { return std::abs(plane_normal.dot(v - a)); });
 
   std::vector<bool> offered(original.size(), false);
   for (const std::size_t seed : {seed0, seed1, seed2, seed3}) offered[seed] = true;
-  ConvexHull reduced =
-      computeConvexHull({original[seed0], original[seed1], original[seed2], original[seed3]});
+  ConvexHull reduced = computeConvexHull({original[seed0], original[seed1], original[seed2], original[seed3]});
   while (reduced.vertices.size() < max_vertices) {
     const std::vector<FacePlane> planes = facePlanes(reduced);
     double farthest_distance = negligible;
@@ -341,8 +335,7 @@ std::vector<Eigen::Vector3d> halfspaceIntersectionVertices(const std::vector<Fac
 // construction. Starts from the bounding box along the principal axes and repeatedly adds the original face
 // plane most violated by the polytope's farthest-out vertex, while the polytope has at most max_vertices
 // vertices. Good on long links, where scaling is poor. nullopt when not even the box fits (max_vertices < 8).
-std::optional<ConvexHull> outerPlaneHull(const ConvexHull& original,
-                                         const std::vector<FacePlane>& original_planes,
+std::optional<ConvexHull> outerPlaneHull(const ConvexHull& original, const std::vector<FacePlane>& original_planes,
                                          std::size_t max_vertices, double extent) {
   if (max_vertices < 8) return std::nullopt;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -443,8 +436,8 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points) {
   QhullRun qhull;
   const int exit_code = qhull.run(coordinates);
   if (exit_code != 0) {
-    throw std::runtime_error("computeConvexHull: qhull failed (exit code " + std::to_string(exit_code) +
-                             ") on " + std::to_string(points.size()) + " points: " + qhull.errorText());
+    throw std::runtime_error("computeConvexHull: qhull failed (exit code " + std::to_string(exit_code) + ") on " +
+                             std::to_string(points.size()) + " points: " + qhull.errorText());
   }
   ConvexHull hull = extractHull(qhull.context(), coordinates);
   if (hull.vertices.size() < 4 || hull.triangles.size() < 4) {

@@ -88,7 +88,9 @@ parameters:
 
 }  // namespace
 
-std::vector<std::string> embeddedSceneNames() { return {"ur10e_box", "bimanual_ur5"}; }
+std::vector<std::string> embeddedSceneNames() {
+  return {"ur10e_box", "bimanual_ur5"};
+}
 
 std::string embeddedSceneYaml(const std::string& name) {
   if (name == "ur10e_box") return kUr10eBox;

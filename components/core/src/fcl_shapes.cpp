@@ -14,13 +14,12 @@ namespace {
 // may sit a few ulps in front of a neighbouring triangle's plane.
 constexpr double kConvexityTolerance = 1e-9;
 
-void checkIndices(const std::vector<std::array<int, 3>>& triangles, std::size_t vertex_count,
-                  const char* what) {
+void checkIndices(const std::vector<std::array<int, 3>>& triangles, std::size_t vertex_count, const char* what) {
   for (const auto& triangle : triangles) {
     for (const int index : triangle) {
       if (index < 0 || static_cast<std::size_t>(index) >= vertex_count) {
-        throw std::invalid_argument(std::string(what) + ": triangle index " + std::to_string(index) +
-                                    " outside the " + std::to_string(vertex_count) + " vertices");
+        throw std::invalid_argument(std::string(what) + ": triangle index " + std::to_string(index) + " outside the " +
+                                    std::to_string(vertex_count) + " vertices");
       }
     }
   }
@@ -30,9 +29,8 @@ void checkIndices(const std::vector<std::array<int, 3>>& triangles, std::size_t 
 
 std::shared_ptr<fcl::Convexd> makeFclConvex(const ConvexHull& hull) {
   if (hull.vertices.size() < 4 || hull.triangles.size() < 4) {
-    throw std::invalid_argument(
-        "makeFclConvex: a convex polytope needs at least 4 vertices and 4 faces, got " +
-        std::to_string(hull.vertices.size()) + " and " + std::to_string(hull.triangles.size()));
+    throw std::invalid_argument("makeFclConvex: a convex polytope needs at least 4 vertices and 4 faces, got " +
+                                std::to_string(hull.vertices.size()) + " and " + std::to_string(hull.triangles.size()));
   }
   checkIndices(hull.triangles, hull.vertices.size(), "makeFclConvex");
 
@@ -53,8 +51,7 @@ std::shared_ptr<fcl::Convexd> makeFclConvex(const ConvexHull& hull) {
       const double height = normal.dot(v - a);
       if (height > tolerance) {
         throw std::invalid_argument("makeFclConvex: not convex: a vertex lies " + std::to_string(height) +
-                                    " in front of face " + std::to_string(f) +
-                                    " (or the faces are oriented inward)");
+                                    " in front of face " + std::to_string(f) + " (or the faces are oriented inward)");
       }
     }
   }
@@ -62,8 +59,7 @@ std::shared_ptr<fcl::Convexd> makeFclConvex(const ConvexHull& hull) {
   auto vertices = std::make_shared<const std::vector<Eigen::Vector3d>>(hull.vertices);
   auto faces = std::make_shared<std::vector<int>>();
   faces->reserve(4 * hull.triangles.size());
-  for (const auto& triangle : hull.triangles)
-    faces->insert(faces->end(), {3, triangle[0], triangle[1], triangle[2]});
+  for (const auto& triangle : hull.triangles) faces->insert(faces->end(), {3, triangle[0], triangle[1], triangle[2]});
   std::shared_ptr<fcl::Convexd> convex;
   try {
     convex = std::make_shared<fcl::Convexd>(vertices, static_cast<int>(hull.triangles.size()),
@@ -92,8 +88,7 @@ std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> makeFclMesh(const TriangleMesh& mes
   if (status == fcl::BVH_OK) status = model->addSubModel(mesh.vertices, triangles);
   if (status == fcl::BVH_OK) status = model->endModel();
   if (status != fcl::BVH_OK) {
-    throw std::runtime_error("makeFclMesh: FCL failed to build the BVH (BVHReturnCode " +
-                             std::to_string(status) + ")");
+    throw std::runtime_error("makeFclMesh: FCL failed to build the BVH (BVHReturnCode " + std::to_string(status) + ")");
   }
   model->computeLocalAABB();
   return model;

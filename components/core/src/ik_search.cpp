@@ -97,7 +97,8 @@ std::optional<IkSearchResult> findCollisionFreeIk(const SceneModel& model, const
   }
   std::ostringstream message;
   message << total_starts << " starts, " << converged << " converged";
-  if (converged > 0) message << ", none keeps the clearance (best minimum distance " << best_colliding_distance << " m)";
+  if (converged > 0)
+    message << ", none keeps the clearance (best minimum distance " << best_colliding_distance << " m)";
   why = message.str();
   return std::nullopt;
 }

@@ -23,8 +23,8 @@ void forwardKinematics(const ChainModel& chain, const double* q, ChainKinematics
   kinematics.X_ST = kinematics.X_SL[static_cast<std::size_t>(n)] * chain.X_LT;
 }
 
-void pointJacobian(const ChainModel& chain, const ChainKinematics& kinematics, int link,
-                   const Eigen::Vector3d& p_SoP_S, Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>& Jv) {
+void pointJacobian(const ChainModel& chain, const ChainKinematics& kinematics, int link, const Eigen::Vector3d& p_SoP_S,
+                   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>& Jv) {
   const int n = chain.dof();
   Jv.setZero(3, n);
   // Joint i moves link i+1 and everything after it, so link `link` is moved by joints 0 .. link-1.

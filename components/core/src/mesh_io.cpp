@@ -53,8 +53,8 @@ class MeshBuilder {
 };
 
 // Appends the triangles of `node` and its descendants; X_MN is the node's pose in the file's root frame M.
-void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_MParent,
-                 const Eigen::Vector3d& scale, MeshBuilder& builder) {
+void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_MParent, const Eigen::Vector3d& scale,
+                 MeshBuilder& builder) {
   const aiMatrix4x4 X_MN = X_MParent * node.mTransformation;
   for (unsigned int m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
@@ -77,8 +77,7 @@ void collectNode(const aiScene& scene, const aiNode& node, const aiMatrix4x4& X_
 
 void putUint32(std::ofstream& out, std::uint32_t value) {
   const unsigned char bytes[4] = {static_cast<unsigned char>(value), static_cast<unsigned char>(value >> 8),
-                                  static_cast<unsigned char>(value >> 16),
-                                  static_cast<unsigned char>(value >> 24)};
+                                  static_cast<unsigned char>(value >> 16), static_cast<unsigned char>(value >> 24)};
   out.write(reinterpret_cast<const char*>(bytes), 4);
 }
 
@@ -94,15 +93,14 @@ void putFloat(std::ofstream& out, double value) {
 TriangleMesh loadTriangleMesh(const std::string& path, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
   // Normals, colours and texture coordinates would keep vertices with equal positions apart during the join.
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS |
-                                                          aiComponent_TANGENTS_AND_BITANGENTS |
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TANGENTS_AND_BITANGENTS |
                                                           aiComponent_COLORS | aiComponent_TEXCOORDS);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   // URDF (and RViz) read mesh coordinates as written, with z up; assimp would otherwise rotate a Z_UP
   // COLLADA file into its own Y-up convention. The COLLADA <unit> is still applied.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const unsigned int steps = aiProcess_RemoveComponent | aiProcess_Triangulate |
-                             aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
+  const unsigned int steps =
+      aiProcess_RemoveComponent | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType;
   const aiScene* scene = importer.ReadFile(path, steps);
   if (scene == nullptr || scene->mRootNode == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     throw std::runtime_error("loadTriangleMesh: cannot read '" + path + "': " + importer.GetErrorString());
@@ -121,8 +119,8 @@ void writeBinaryStl(const std::string& path, const TriangleMesh& mesh) {
   for (const auto& triangle : mesh.triangles) {
     for (const int index : triangle) {
       if (index < 0 || index >= vertex_count) {
-        throw std::invalid_argument("writeBinaryStl: triangle index " + std::to_string(index) +
-                                    " outside the " + std::to_string(vertex_count) + " vertices");
+        throw std::invalid_argument("writeBinaryStl: triangle index " + std::to_string(index) + " outside the " +
+                                    std::to_string(vertex_count) + " vertices");
       }
     }
   }

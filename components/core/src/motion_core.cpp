@@ -26,9 +26,13 @@ double microsecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
 }
 
-bool allFinite(const SceneVector& v) { return v.allFinite(); }
+bool allFinite(const SceneVector& v) {
+  return v.allFinite();
+}
 
-bool isFinitePose(const Eigen::Isometry3d& X) { return X.matrix().allFinite(); }
+bool isFinitePose(const Eigen::Isometry3d& X) {
+  return X.matrix().allFinite();
+}
 
 /// Poses of every robot body (and bounding-sphere centre) from the chains' forward kinematics at q.
 void placeRobotBodies(const SceneModel& model, Workspace& ws, const SceneVector& q) {
@@ -174,7 +178,8 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
       ws.result.clear();
       fcl::distance(a.geometry.get(), tilt * X_SA, b.geometry.get(), X_SB, ws.request_fast, ws.result);
       if (!(ws.result.min_distance > 0.0)) continue;
-      candidates[static_cast<std::size_t>(count++)] = {probe, tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0])};
+      candidates[static_cast<std::size_t>(count++)] = {probe,
+                                                       tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0])};
     }
   }
   // Three points (the nearest one and two probes spanning the most area) support a face without making the
@@ -229,8 +234,7 @@ void noteChainDistance(StepOutput& output, int chain, bool self, double distance
 /// Finds every pair within its clearance + margin at the placed state (eq. 2's set N, measured now).
 /// Pairs farther than `report_range` are culled by bounding spheres and reported by that lower bound.
 CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
-                           const DynamicObstacleSource* dynamic_obstacles, double report_range,
-                           StepOutput& output) {
+                           const DynamicObstacleSource* dynamic_obstacles, double report_range, StepOutput& output) {
   CollisionScan scan;
   ws.contact_count = 0;
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
@@ -247,21 +251,21 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     const bool self = pair.kind == PairKind::kSelf;
     const CollisionBody& b = self ? ws.robot_bodies[static_cast<std::size_t>(pair.body_b)]
                                   : model.obstacles[static_cast<std::size_t>(pair.body_b)];
-    if (!a.geometry || !b.geometry) continue;  // an empty attachment slot
+    if (!a.geometry || !b.geometry) continue;                                    // an empty attachment slot
     if (self && a.chain == b.chain && std::abs(a.link - b.link) <= 1) continue;  // adjacent (attachments move)
     const Eigen::Vector3d& center_a = ws.p_S_robot_center[static_cast<std::size_t>(pair.body_a)];
-    const Eigen::Vector3d center_b = self ? ws.p_S_robot_center[static_cast<std::size_t>(pair.body_b)]
-                                          : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] *
-                                                            b.p_GoCenter_G);
+    const Eigen::Vector3d center_b =
+        self ? ws.p_S_robot_center[static_cast<std::size_t>(pair.body_b)]
+             : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] * b.p_GoCenter_G);
     const double clearance = self ? config.self_clearance : config.clearance;
     const fcl::Transform3d& X_SGa = ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)];
     const fcl::Transform3d& X_SGb = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
                                          : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
     // Lower bound of the distance: the larger of the sphere and the capsule bounds (both enclose the shapes).
     const double sphere_bound = (center_a - center_b).norm() - a.bounding_radius - b.bounding_radius;
-    const double capsule_bound =
-        segmentDistance(X_SGa * a.capsule.p_GoA_G, X_SGa * a.capsule.p_GoB_G, X_SGb * b.capsule.p_GoA_G,
-                        X_SGb * b.capsule.p_GoB_G) - a.capsule.radius - b.capsule.radius;
+    const double capsule_bound = segmentDistance(X_SGa * a.capsule.p_GoA_G, X_SGa * a.capsule.p_GoB_G,
+                                                 X_SGb * b.capsule.p_GoA_G, X_SGb * b.capsule.p_GoB_G) -
+                                 a.capsule.radius - b.capsule.radius;
     const double lower_bound = std::max(sphere_bound, capsule_bound);
     // A pair becomes a contact early enough for the bodies to be slowed before they reach the clearance: the
     // detection range grows by how far they can close in one horizon at their current speed bound.
@@ -276,8 +280,9 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     }
     const fcl::Transform3d& X_SB = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
                                         : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
-    const PairDistance d = geometryDistance(ws, *a.geometry, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)],
-                                            *b.geometry, X_SB, center_a, center_b);
+    const PairDistance d =
+        geometryDistance(ws, *a.geometry, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], *b.geometry,
+                         X_SB, center_a, center_b);
     scan.penetration = scan.penetration || d.penetrating;
     noteChainDistance(output, a.chain, self, d.distance, static_cast<int>(p), pair.body_a);
     if (self) noteChainDistance(output, b.chain, self, d.distance, static_cast<int>(p), pair.body_a);
@@ -480,7 +485,8 @@ void optimalControl(const SceneModel& model, const ControllerConfig& config, dou
     for (int i = 0; i < n; ++i) {
       const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
       output.q_predicted[o + i] = std::clamp(output.q_predicted[o + i], joint.position_min, joint.position_max);
-      output.qdd_command[o + i] = -(2.0 / (T * T)) * (3.0 * q[o + i] - 3.0 * output.q_predicted[o + i] + 2.0 * T * qd[o + i]);
+      output.qdd_command[o + i] =
+          -(2.0 / (T * T)) * (3.0 * q[o + i] - 3.0 * output.q_predicted[o + i] + 2.0 * T * qd[o + i]);
     }
     // One factor for the whole chain keeps the joint-space direction (and so the tool path) of the action.
     double factor = 1.0;
@@ -542,11 +548,16 @@ StepStatus worse(StepStatus a, StepStatus b) {
   // Order of severity: invalid input > penetration > overflow > not converged > ok.
   auto rank = [](StepStatus s) {
     switch (s) {
-      case StepStatus::kInvalidInput: return 4;
-      case StepStatus::kPenetration: return 3;
-      case StepStatus::kContactOverflow: return 2;
-      case StepStatus::kSolverNotConverged: return 1;
-      case StepStatus::kOk: return 0;
+      case StepStatus::kInvalidInput:
+        return 4;
+      case StepStatus::kPenetration:
+        return 3;
+      case StepStatus::kContactOverflow:
+        return 2;
+      case StepStatus::kSolverNotConverged:
+        return 1;
+      case StepStatus::kOk:
+        return 0;
     }
     return 0;
   };
@@ -557,11 +568,16 @@ StepStatus worse(StepStatus a, StepStatus b) {
 
 const char* toString(StepStatus status) {
   switch (status) {
-    case StepStatus::kOk: return "ok";
-    case StepStatus::kInvalidInput: return "invalid input";
-    case StepStatus::kPenetration: return "penetration";
-    case StepStatus::kContactOverflow: return "contact overflow";
-    case StepStatus::kSolverNotConverged: return "solver not converged";
+    case StepStatus::kOk:
+      return "ok";
+    case StepStatus::kInvalidInput:
+      return "invalid input";
+    case StepStatus::kPenetration:
+      return "penetration";
+    case StepStatus::kContactOverflow:
+      return "contact overflow";
+    case StepStatus::kSolverNotConverged:
+      return "solver not converged";
   }
   return "unknown";
 }
@@ -686,7 +702,8 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   if (scan.overflow) status = worse(status, StepStatus::kContactOverflow);
   bool metric_ok = true;
   if (ws.contact_count > 0) {
-    for (std::size_t c = 0; c < model.chains.size(); ++c) metric_ok = factorMetric(model.chains[c], config, ws, c) && metric_ok;
+    for (std::size_t c = 0; c < model.chains.size(); ++c)
+      metric_ok = factorMetric(model.chains[c], config, ws, c) && metric_ok;
   }
   output.pgs = solveConstrainedDynamics(model, config, ws, q, ws.qd_desired, output);
   if (!metric_ok || !output.q_predicted.allFinite()) {

@@ -57,7 +57,8 @@ std::string resolveResourceUri(const std::string& uri, const std::string& base_d
     }
     throw std::runtime_error("cannot find '" + uri + "': package '" + package +
                              "' is not in any folder of the search path (CDIK_PACKAGE_PATH, AMENT_PREFIX_PATH/share, "
-                             "cdik's share):" + (searched.empty() ? std::string("\n  (empty)") : searched));
+                             "cdik's share):" +
+                             (searched.empty() ? std::string("\n  (empty)") : searched));
   }
   std::string path = uri;
   if (path.rfind(file_scheme, 0) == 0) path = path.substr(file_scheme.size());

@@ -123,7 +123,8 @@ ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std:
     }
     if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS &&
         joint->type != urdf::Joint::PRISMATIC) {
-      throw std::runtime_error(where + ": joint '" + joint->name + "' is neither revolute, continuous, prismatic nor fixed");
+      throw std::runtime_error(where + ": joint '" + joint->name +
+                               "' is neither revolute, continuous, prismatic nor fixed");
     }
     JointModel model_joint;
     model_joint.name = joint->name;
@@ -220,13 +221,12 @@ ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std:
   }
   for (int i = 0; i < chain.dof(); ++i) {
     const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
-    const double value = spec.default_posture.empty()
-                             ? std::clamp(0.0, joint.position_min, joint.position_max)
-                             : spec.default_posture[static_cast<std::size_t>(i)];
+    const double value = spec.default_posture.empty() ? std::clamp(0.0, joint.position_min, joint.position_max)
+                                                      : spec.default_posture[static_cast<std::size_t>(i)];
     if (!std::isfinite(value) || value < joint.position_min || value > joint.position_max) {
-      throw std::invalid_argument(where + ": default_posture of joint '" + joint.name + "' = " +
-                                  std::to_string(value) + " rad is outside its limits [" +
-                                  std::to_string(joint.position_min) + ", " + std::to_string(joint.position_max) + "]");
+      throw std::invalid_argument(where + ": default_posture of joint '" + joint.name + "' = " + std::to_string(value) +
+                                  " rad is outside its limits [" + std::to_string(joint.position_min) + ", " +
+                                  std::to_string(joint.position_max) + "]");
     }
     chain.default_posture[i] = value;
   }
@@ -291,7 +291,8 @@ SceneModel buildScene(const SceneSpec& spec) {
   std::vector<ChainLinks> chain_links(spec.chains.size());
   for (std::size_t c = 0; c < spec.chains.size(); ++c) {
     const ChainSpec& chain_spec = spec.chains[c];
-    if (!names.insert(chain_spec.name).second) throw std::invalid_argument("chain name '" + chain_spec.name + "' repeats");
+    if (!names.insert(chain_spec.name).second)
+      throw std::invalid_argument("chain name '" + chain_spec.name + "' repeats");
     std::vector<std::pair<std::string, ShapeSpec>> shapes;
     std::vector<std::pair<int, Eigen::Isometry3d>> places;
     ChainModel chain = buildChain(chain_spec, chain_links[c], shapes, places);
@@ -307,8 +308,8 @@ SceneModel buildScene(const SceneSpec& spec) {
       body.link = places[k].first;
       body.X_LG = places[k].second;
       try {
-        body.geometry = makeShapeGeometry(shapes[k].second, chain_spec.urdf_base_dir, true, chain_spec.max_hull_vertices,
-                                          body.p_GoCenter_G, body.bounding_radius);
+        body.geometry = makeShapeGeometry(shapes[k].second, chain_spec.urdf_base_dir, true,
+                                          chain_spec.max_hull_vertices, body.p_GoCenter_G, body.bounding_radius);
       } catch (const std::exception& error) {
         throw std::runtime_error("collision shape of '" + body.name + "': " + error.what());
       }

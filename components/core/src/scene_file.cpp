@@ -72,7 +72,8 @@ class Fields {
     if (!has(key)) return values;
     const YAML::Node list = node_[key];
     if (!list.IsSequence()) fail(join(key), "expected a list of numbers");
-    for (std::size_t i = 0; i < list.size(); ++i) values.push_back(scalar(list[i], join(key) + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < list.size(); ++i)
+      values.push_back(scalar(list[i], join(key) + "[" + std::to_string(i) + "]"));
     if (expected_count != 0 && values.size() != expected_count) {
       fail(join(key), "expected " + std::to_string(expected_count) + " numbers, got " + std::to_string(values.size()));
     }
@@ -108,9 +109,10 @@ Eigen::Isometry3d readPose(const YAML::Node& node, const std::string& path, cons
   if (xyz.empty()) xyz = {0, 0, 0};
   if (rpy.empty()) rpy = {0, 0, 0};
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
-                   .toRotationMatrix();
+  X.linear() =
+      (Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
   X.translation() = Eigen::Vector3d(xyz[0], xyz[1], xyz[2]);
   return X;
 }
@@ -143,7 +145,8 @@ ShapeSpec readShape(const Fields& fields, const std::string& base_dir) {
     const Fields cylinder(fields.node("cylinder"), fields.join("cylinder"), fields.source(), {"radius", "length"});
     shape.radius = cylinder.number("radius", 0.0, 1e-6, 1e3);
     shape.length = cylinder.number("length", 0.0, 1e-6, 1e3);
-    if (!(shape.radius > 0.0) || !(shape.length > 0.0)) fields.fail(fields.join("cylinder"), "radius and length are required");
+    if (!(shape.radius > 0.0) || !(shape.length > 0.0))
+      fields.fail(fields.join("cylinder"), "radius and length are required");
   }
   if (fields.has("mesh")) {
     ++kinds;
@@ -187,7 +190,8 @@ ChainSpec readRobot(const YAML::Node& node, const std::string& path, const std::
   if (fields.has("base")) chain.X_SB = readPose(fields.node("base"), fields.join("base"), source);
   chain.base_link = fields.text("base_link", "");
   chain.tool_link = fields.text("tool_link", "", true);
-  if (fields.has("tool_offset")) chain.X_LT_offset = readPose(fields.node("tool_offset"), fields.join("tool_offset"), source);
+  if (fields.has("tool_offset"))
+    chain.X_LT_offset = readPose(fields.node("tool_offset"), fields.join("tool_offset"), source);
   chain.default_posture = fields.numbers("default_posture", 0);
   initial_q = fields.numbers("initial_q", 0);
   chain.acceleration_limit = fields.number("acceleration_limit", chain.acceleration_limit, 1e-3, 1e4);
@@ -231,7 +235,8 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
     if (!obstacles.IsSequence()) fields.fail("obstacles", "expected a list");
     for (std::size_t i = 0; i < obstacles.size(); ++i) {
       const std::string path = "obstacles[" + std::to_string(i) + "]";
-      const Fields obstacle(obstacles[i], path, source, {"name", "box", "sphere", "cylinder", "mesh", "scale", "convex", "pose"});
+      const Fields obstacle(obstacles[i], path, source,
+                            {"name", "box", "sphere", "cylinder", "mesh", "scale", "convex", "pose"});
       ObstacleSpec spec;
       spec.name = obstacle.text("name", "", true);
       spec.shape = readShape(obstacle, base_dir);
@@ -274,8 +279,8 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
     const Fields parameters(fields.node("parameters"), "parameters", source, known);
     for (const ParameterSpec& spec : controllerParameterSpecs()) {
       if (!parameters.has(spec.name)) continue;
-      const double value = parameters.number(spec.name, 0.0, -std::numeric_limits<double>::max(),
-                                             std::numeric_limits<double>::max());
+      const double value =
+          parameters.number(spec.name, 0.0, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
       const std::string problem = checkParameterValue(spec, value);
       if (!problem.empty()) parameters.fail(parameters.join(spec.name), problem);
       setParameterValue(scene.config, spec, value);

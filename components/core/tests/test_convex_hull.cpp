@@ -35,8 +35,7 @@ std::string urDescriptionDir() {
 }
 
 const std::vector<std::string> kRobots = {"ur10e", "ur5"};
-const std::vector<std::string> kMeshes = {"base",   "shoulder", "upperarm", "forearm",
-                                          "wrist1", "wrist2",   "wrist3"};
+const std::vector<std::string> kMeshes = {"base", "shoulder", "upperarm", "forearm", "wrist1", "wrist2", "wrist3"};
 
 double extentOf(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d lowest = points.front();
@@ -74,8 +73,7 @@ void expectWellFormedHull(const ConvexHull& hull) {
     EXPECT_EQ(directed_edge_count.count({edge.second, edge.first}), 1u)
         << "edge " << edge.first << "-" << edge.second << " has no opposite: the mesh is open";
   }
-  for (std::size_t i = 0; i < used.size(); ++i)
-    EXPECT_TRUE(used[i]) << "vertex " << i << " is on no triangle";
+  for (std::size_t i = 0; i < used.size(); ++i) EXPECT_TRUE(used[i]) << "vertex " << i << " is on no triangle";
   const auto V = static_cast<long>(hull.vertices.size());
   const auto F = static_cast<long>(hull.triangles.size());
   const auto E = static_cast<long>(directed_edge_count.size()) / 2;
@@ -196,11 +194,9 @@ TEST(ConvexHull, CollinearCloudIsThickened) {
 
 TEST(ConvexHull, RejectsTooFewOrCoincidentOrNonFinitePoints) {
   EXPECT_THROW(computeConvexHull({}), std::invalid_argument);
-  EXPECT_THROW(
-      computeConvexHull({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}),
-      std::invalid_argument);
-  EXPECT_THROW(computeConvexHull(std::vector<Eigen::Vector3d>(10, Eigen::Vector3d(1, 2, 3))),
+  EXPECT_THROW(computeConvexHull({Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()}),
                std::invalid_argument);
+  EXPECT_THROW(computeConvexHull(std::vector<Eigen::Vector3d>(10, Eigen::Vector3d(1, 2, 3))), std::invalid_argument);
   std::vector<Eigen::Vector3d> with_nan = cubeCorners(1.0);
   with_nan[3].y() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(computeConvexHull(with_nan), std::invalid_argument);
@@ -215,8 +211,7 @@ TEST(ConvexHull, RejectsTooFewOrCoincidentOrNonFinitePoints) {
 TEST(ConvexHull, IndependentContextsRunConcurrently) {
   // One qhT per call, no global state: hulls computed on four threads at once equal the sequential ones.
   std::vector<std::vector<Eigen::Vector3d>> clouds;
-  for (unsigned seed = 0; seed < 4; ++seed)
-    clouds.push_back(sphereCloud(3000, 0.1 + 0.01 * seed, 100 + seed));
+  for (unsigned seed = 0; seed < 4; ++seed) clouds.push_back(sphereCloud(3000, 0.1 + 0.01 * seed, 100 + seed));
   std::vector<ConvexHull> sequential;
   for (const auto& cloud : clouds) sequential.push_back(computeConvexHull(cloud));
   std::vector<ConvexHull> concurrent(clouds.size());
@@ -235,18 +230,16 @@ TEST(ConvexHull, IndependentContextsRunConcurrently) {
 
 TEST(ConvexHull, ContainsEveryVertexOfTheUrMeshes) {
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   for (const auto& robot : kRobots) {
     for (const auto& mesh_name : kMeshes) {
       SCOPED_TRACE(robot + "/" + mesh_name);
-      const TriangleMesh mesh =
-          loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+      const TriangleMesh mesh = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
       const ConvexHull hull = computeConvexHull(mesh.vertices);
       expectWellFormedHull(hull);
       expectContains(hull, mesh.vertices, 1e-9 * extentOf(mesh.vertices));
-      std::cout << "[ hull     ] " << robot << "/" << mesh_name << ": " << mesh.vertices.size()
-                << " mesh vertices, " << hull.vertices.size() << " hull vertices\n";
+      std::cout << "[ hull     ] " << robot << "/" << mesh_name << ": " << mesh.vertices.size() << " mesh vertices, "
+                << hull.vertices.size() << " hull vertices\n";
     }
   }
 }
@@ -283,13 +276,11 @@ TEST(LimitHullVertices, ReturnsSmallHullsUnchangedAndRejectsTinyLimits) {
 
 TEST(LimitHullVertices, KeepsContainmentOnTheUrMeshes) {
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   for (const auto& robot : kRobots) {
     for (const auto& mesh_name : kMeshes) {
       SCOPED_TRACE(robot + "/" + mesh_name);
-      const TriangleMesh mesh =
-          loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+      const TriangleMesh mesh = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
       const ConvexHull hull = computeConvexHull(mesh.vertices);
       for (const std::size_t limit : {32u, 64u}) {
         double margin = -1.0;

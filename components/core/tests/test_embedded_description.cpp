@@ -47,15 +47,14 @@ std::string ownMeshPrefix(const std::string& robot) {
 
 Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z)
-                   .toRotationMatrix();
+  X.linear() =
+      Eigen::Quaterniond(pose.rotation.w, pose.rotation.x, pose.rotation.y, pose.rotation.z).toRotationMatrix();
   X.translation() = Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
   return X;
 }
 
 Eigen::Matrix3d rpy(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -67,8 +66,8 @@ urdf::ModelInterfaceSharedPtr parse(const std::string& robot, const std::string&
 }
 
 // Pose of `frame` in `root` with the revolute joints at `q` (by joint name), walking parent joints upward.
-Eigen::Isometry3d framePose(const urdf::ModelInterface& model, const std::string& root,
-                            const std::string& frame, const std::map<std::string, double>& q) {
+Eigen::Isometry3d framePose(const urdf::ModelInterface& model, const std::string& root, const std::string& frame,
+                            const std::map<std::string, double>& q) {
   Eigen::Isometry3d X_RootF = Eigen::Isometry3d::Identity();
   std::string link = frame;
   while (link != root) {
@@ -132,10 +131,10 @@ Eigen::Isometry3d dhForwardKinematics(const std::string& robot, const std::array
   return X;
 }
 
-const std::map<std::string, std::string> kLinkOfMesh = {
-    {"base", "base_link_inertia"}, {"shoulder", "shoulder_link"}, {"upperarm", "upper_arm_link"},
-    {"forearm", "forearm_link"},   {"wrist1", "wrist_1_link"},    {"wrist2", "wrist_2_link"},
-    {"wrist3", "wrist_3_link"}};
+const std::map<std::string, std::string> kLinkOfMesh = {{"base", "base_link_inertia"},  {"shoulder", "shoulder_link"},
+                                                        {"upperarm", "upper_arm_link"}, {"forearm", "forearm_link"},
+                                                        {"wrist1", "wrist_1_link"},     {"wrist2", "wrist_2_link"},
+                                                        {"wrist3", "wrist_3_link"}};
 
 // X_LM of `mesh` as the URDF places it.
 Eigen::Isometry3d collisionOrigin(const urdf::ModelInterface& model, const std::string& mesh) {
@@ -144,8 +143,7 @@ Eigen::Isometry3d collisionOrigin(const urdf::ModelInterface& model, const std::
   return toIsometry(link->collision->origin);
 }
 
-std::vector<Eigen::Vector3d> transformed(const Eigen::Isometry3d& X_AB,
-                                         const std::vector<Eigen::Vector3d>& p_B) {
+std::vector<Eigen::Vector3d> transformed(const Eigen::Isometry3d& X_AB, const std::vector<Eigen::Vector3d>& p_B) {
   std::vector<Eigen::Vector3d> p_A;
   p_A.reserve(p_B.size());
   for (const auto& p : p_B) p_A.push_back(X_AB * p);
@@ -161,8 +159,7 @@ double volume(const ConvexHull& hull) {
 }
 
 // Does the line through p_LoAo_L along axis_L cross the hull? (Its deepest sample point is inside.)
-bool axisCrossesHull(const ConvexHull& hull_L, const Eigen::Vector3d& p_LoAo_L,
-                     const Eigen::Vector3d& axis_L) {
+bool axisCrossesHull(const ConvexHull& hull_L, const Eigen::Vector3d& p_LoAo_L, const Eigen::Vector3d& axis_L) {
   double deepest = 1.0;
   for (int i = -400; i <= 400; ++i)
     deepest = std::min(deepest, hullPlaneDistance(hull_L, p_LoAo_L + 1e-3 * i * axis_L));
@@ -204,8 +201,7 @@ TEST(EmbeddedDescription, UrdfHasSixRevoluteJointsWithUrLimits) {
       EXPECT_NEAR(joint->limits->effort, expected.effort, 1e-12) << expected.name;
       EXPECT_EQ(Eigen::Vector3d(joint->axis.x, joint->axis.y, joint->axis.z), Eigen::Vector3d::UnitZ());
     }
-    for (const char* frame : {"flange", "tool0", "base", "ft_frame"})
-      EXPECT_TRUE(model->getLink(frame)) << frame;
+    for (const char* frame : {"flange", "tool0", "base", "ft_frame"}) EXPECT_TRUE(model->getLink(frame)) << frame;
     EXPECT_EQ(model->getLink("tool0")->parent_joint->parent_link_name, "flange");
     EXPECT_EQ(model->getLink("flange")->parent_joint->parent_link_name, "wrist_3_link");
   }
@@ -245,14 +241,13 @@ TEST(EmbeddedDescription, UrdfMeshesAndCollisionOriginsAreUrs) {
     for (const auto& [name, link] : model->links_) {
       if (link->inertial) total_mass += link->inertial->mass;
     }
-    EXPECT_NEAR(total_mass,
-                ur10e ? 4.0 + 7.369 + 13.051 + 3.989 + 2.1 + 1.98 + 0.615
-                      : 4.0 + 3.7 + 8.393 + 2.33 + 1.219 + 1.219 + 0.1879,
-                1e-9);
+    EXPECT_NEAR(
+        total_mass,
+        ur10e ? 4.0 + 7.369 + 13.051 + 3.989 + 2.1 + 1.98 + 0.615 : 4.0 + 3.7 + 8.393 + 2.33 + 1.219 + 1.219 + 0.1879,
+        1e-9);
     // The UR10e's shoulder inertia frame is turned by roll pi/2 (physical_parameters rotation.shoulder).
     if (ur10e) {
-      EXPECT_LT((toIsometry(shoulder->inertial->origin).linear() - rpy(1.570796326794897, 0, 0)).norm(),
-                1e-12);
+      EXPECT_LT((toIsometry(shoulder->inertial->origin).linear() - rpy(1.570796326794897, 0, 0)).norm(), 1e-12);
       EXPECT_DOUBLE_EQ(shoulder->inertial->ixz, -0.00425);
     }
   }
@@ -274,8 +269,8 @@ TEST(EmbeddedDescription, ForwardKinematicsEqualsUrDh) {
         q[i] = trial == 0 ? 0.0 : angle(random);
         q_by_name[joints[i]] = q[i];
       }
-      const Eigen::Isometry3d X_base_tool0 = framePose(*model, "base_link", "base", {}).inverse() *
-                                             framePose(*model, "base_link", "tool0", q_by_name);
+      const Eigen::Isometry3d X_base_tool0 =
+          framePose(*model, "base_link", "base", {}).inverse() * framePose(*model, "base_link", "tool0", q_by_name);
       const Eigen::Isometry3d X_dh = dhForwardKinematics(robot, q);
       EXPECT_LT((X_base_tool0.translation() - X_dh.translation()).norm(), 1e-6) << "trial " << trial;
       EXPECT_LT((X_base_tool0.linear() - X_dh.linear()).norm(), 1e-6) << "trial " << trial;
@@ -292,11 +287,10 @@ TEST(EmbeddedDescription, LinkMeshesAreConvexAndSitOnTheirJointAxes) {
       const TriangleMesh mesh = embeddedLinkMesh(robot, mesh_name);
       const ConvexHull hull_M{mesh.vertices, mesh.triangles};
       EXPECT_NO_THROW(makeFclConvex(hull_M));  // closed, outward, convex
-      EXPECT_EQ(computeConvexHull(mesh.vertices).vertices.size(), mesh.vertices.size())
-          << "all vertices extreme";
+      EXPECT_EQ(computeConvexHull(mesh.vertices).vertices.size(), mesh.vertices.size()) << "all vertices extreme";
       EXPECT_LE(mesh.vertices.size(), 64u);
-      std::cout << "[ embedded ] " << robot << "/" << mesh_name << ": " << mesh.vertices.size()
-                << " vertices, " << mesh.triangles.size() << " triangles\n";
+      std::cout << "[ embedded ] " << robot << "/" << mesh_name << ": " << mesh.vertices.size() << " vertices, "
+                << mesh.triangles.size() << " triangles\n";
 
       // In the link frame L, the link's own joint axis (its z axis) and its child joint's axis cross the
       // mesh.
@@ -346,13 +340,11 @@ TEST(EmbeddedDescription, Wrist3OuterFaceIsTheFlangePlane) {
 
 TEST(EmbeddedDescription, LinkMeshesContainUrMeshes) {
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   for (const auto& robot : embeddedRobotNames()) {
     for (const auto& mesh_name : embeddedLinkMeshNames()) {
       SCOPED_TRACE(robot + "/" + mesh_name);
-      const TriangleMesh real =
-          loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+      const TriangleMesh real = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
       const TriangleMesh own = embeddedLinkMesh(robot, mesh_name);
       const ConvexHull own_hull{own.vertices, own.triangles};
       double worst = -1.0;
@@ -370,8 +362,7 @@ TEST(EmbeddedDescription, LinkMeshesContainUrMeshes) {
 TEST(EmbeddedDescription, UrMeshesPlacedByTheUrdfSitOnTheirJointAxes) {
   // With the ur_description prefix the URDF uses UR's STLs unchanged; resolve package:// to ../shared.
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   const std::string package = "package://ur_description/";
   for (const auto& robot : embeddedRobotNames()) {
     const auto model = parse(robot, urMeshPrefix(robot));
@@ -383,8 +374,7 @@ TEST(EmbeddedDescription, UrMeshesPlacedByTheUrdfSitOnTheirJointAxes) {
       ASSERT_EQ(geometry.filename.rfind(package, 0), 0u);
       const std::string path = dir + "/" + geometry.filename.substr(package.size());
       const TriangleMesh real = loadTriangleMesh(path);
-      const ConvexHull hull_L =
-          computeConvexHull(transformed(collisionOrigin(*model, mesh_name), real.vertices));
+      const ConvexHull hull_L = computeConvexHull(transformed(collisionOrigin(*model, mesh_name), real.vertices));
       if (mesh_name != "base") {
         EXPECT_TRUE(axisCrossesHull(hull_L, Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ())) << "own axis";
       }

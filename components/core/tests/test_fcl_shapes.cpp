@@ -42,8 +42,7 @@ constexpr double kPi = 3.14159265358979323846;
 // Points on a sphere of `radius` about the origin, including the six axis poles (so that the hull's extent
 // along each axis is exactly the radius).
 std::vector<Eigen::Vector3d> sampledSphere(double radius, int rings, int segments) {
-  std::vector<Eigen::Vector3d> points = {radius * Eigen::Vector3d::UnitZ(),
-                                         -radius * Eigen::Vector3d::UnitZ()};
+  std::vector<Eigen::Vector3d> points = {radius * Eigen::Vector3d::UnitZ(), -radius * Eigen::Vector3d::UnitZ()};
   for (int i = 1; i < rings; ++i) {
     const double polar = kPi * i / rings;
     for (int j = 0; j < segments; ++j) {
@@ -60,8 +59,7 @@ std::vector<Eigen::Vector3d> sampledBox(const Eigen::Vector3d& size, unsigned se
   std::vector<Eigen::Vector3d> points;
   const Eigen::Vector3d half = 0.5 * size;
   for (int i = 0; i < 8; ++i) {
-    points.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
-                        (i & 4) ? half.z() : -half.z());
+    points.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(), (i & 4) ? half.z() : -half.z());
   }
   std::mt19937 random(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -162,15 +160,12 @@ TEST(FclShapes, SupportWalkMatchesBruteForceOnSyntheticHulls) {
 
 TEST(FclShapes, SupportWalkMatchesBruteForceOnUrHulls) {
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   unsigned seed = 10;
   for (const std::string robot : {"ur10e", "ur5"}) {
-    for (const std::string mesh_name :
-         {"base", "shoulder", "upperarm", "forearm", "wrist1", "wrist2", "wrist3"}) {
+    for (const std::string mesh_name : {"base", "shoulder", "upperarm", "forearm", "wrist1", "wrist2", "wrist3"}) {
       SCOPED_TRACE(robot + "/" + mesh_name);
-      const TriangleMesh mesh =
-          loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+      const TriangleMesh mesh = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
       const ConvexHull hull = computeConvexHull(mesh.vertices);
       expectSupportMatchesBruteForce(*makeFclConvex(hull), ++seed);
       expectSupportMatchesBruteForce(*makeFclConvex(limitHullVertices(hull, 64)), ++seed);
@@ -207,9 +202,9 @@ TEST(FclShapes, SphereHullToBoxDistanceIsAnalytic) {
     SCOPED_TRACE(solverName(solver));
     for (const double gap : {0.5, 0.05, 0.003}) {
       const Eigen::Vector3d p_WB(radius + gap + 0.5 * box_size.x(), 0.03, -0.07);
-      EXPECT_NEAR(distanceOf(sphere, fcl::Transform3d::Identity(), box,
-                             pose(p_WB, Eigen::AngleAxisd::Identity()), solver),
-                  gap, 1e-4)
+      EXPECT_NEAR(
+          distanceOf(sphere, fcl::Transform3d::Identity(), box, pose(p_WB, Eigen::AngleAxisd::Identity()), solver), gap,
+          1e-4)
           << "gap " << gap;
     }
     // The same pair moved and turned together: the distance is frame-independent.
@@ -239,8 +234,8 @@ TEST(FclShapes, BoxHullToBoxDistanceIsAnalytic) {
   const Eigen::AngleAxisd tilted(0.4, Eigen::Vector3d(1, -1, 2).normalized());
   const std::vector<Case> cases = {
       // Face to face across x, with a sideways offset that keeps the faces overlapping.
-      {"face-face", pose(Eigen::Vector3d::Zero(), none),
-       pose(Eigen::Vector3d(0.1 + 0.07 + 0.05, 0.05, 0.1), none), 0.07},
+      {"face-face", pose(Eigen::Vector3d::Zero(), none), pose(Eigen::Vector3d(0.1 + 0.07 + 0.05, 0.05, 0.1), none),
+       0.07},
       // Corner region: gaps along all three axes combine as a vector.
       {"corner-corner", pose(Eigen::Vector3d::Zero(), none),
        pose(Eigen::Vector3d(0.1 + 0.03 + 0.05, 0.15 + 0.04 + 0.05, 0.2 + 0.12 + 0.05), none), 0.13},
@@ -250,8 +245,7 @@ TEST(FclShapes, BoxHullToBoxDistanceIsAnalytic) {
        pose(Eigen::Vector3d(0.25 / std::sqrt(2.0) + 0.02 + 0.05, 0.0, 0.0), none), 0.02},
       // Face to face again, with both turned together by an arbitrary rotation.
       {"face-face turned", pose(Eigen::Vector3d(0.2, 0.1, -0.3), tilted),
-       pose(Eigen::Vector3d(0.2, 0.1, -0.3), tilted) *
-           pose(Eigen::Vector3d(0.1 + 0.04 + 0.05, 0.02, 0.0), none),
+       pose(Eigen::Vector3d(0.2, 0.1, -0.3), tilted) * pose(Eigen::Vector3d(0.1 + 0.04 + 0.05, 0.02, 0.0), none),
        0.04}};
   for (const auto solver : {fcl::GST_INDEP, fcl::GST_LIBCCD}) {
     for (const auto& c : cases) {
@@ -277,8 +271,7 @@ std::vector<Eigen::Vector3d> boxCorners(const Eigen::Vector3d& size, const fcl::
   std::vector<Eigen::Vector3d> corners;
   for (int i = 0; i < 8; ++i) {
     corners.push_back(
-        X_WB *
-        Eigen::Vector3d((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5).cwiseProduct(size));
+        X_WB * Eigen::Vector3d((i & 1) ? 0.5 : -0.5, (i & 2) ? 0.5 : -0.5, (i & 4) ? 0.5 : -0.5).cwiseProduct(size));
   }
   return corners;
 }
@@ -301,9 +294,9 @@ TEST(FclShapes, ExactlyAlignedFacesWithLibccd) {
       pose(Eigen::Vector3d(0, 0, 1.0), Eigen::AngleAxisd(1e-9, Eigen::Vector3d(1, 2, 3).normalized()));
   EXPECT_NEAR(distanceOf(cube, X_WC, box, X_WB_turned, fcl::GST_LIBCCD), 0.65, 1e-6);
   const double libccd_aligned = distanceOf(cube, X_WC, box, X_WB, fcl::GST_LIBCCD);
-  const double libccd_spun = distanceOf(
-      cube, X_WC, box, pose(Eigen::Vector3d(0, 0, 1.0), Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
-      fcl::GST_LIBCCD);
+  const double libccd_spun =
+      distanceOf(cube, X_WC, box, pose(Eigen::Vector3d(0, 0, 1.0), Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ())),
+                 fcl::GST_LIBCCD);
   if (std::abs(libccd_aligned - 0.65) > 1e-6 || std::abs(libccd_spun - 0.65) > 1e-6) {
     std::cout << "[ known    ] FCL #508: GST_LIBCCD gives " << libccd_aligned << " m (" << libccd_spun
               << " m with the box spun 0.3 rad about the normal) for 0.65 m; GST_INDEP is right\n";
@@ -314,13 +307,11 @@ TEST(FclShapes, ExactlyAlignedFacesWithLibccd) {
   const TriangleMesh wrist3 = embeddedLinkMesh("ur10e", "wrist3");
   const auto flange_link = makeFclConvex(ConvexHull{wrist3.vertices, wrist3.triangles});
   const auto small_box = std::make_shared<fcl::Boxd>(0.1, 0.1, 0.1);
-  const fcl::Transform3d X_MB =
-      pose(Eigen::Vector3d(0, 0.1168 + 0.3 + 0.05, 0), Eigen::AngleAxisd::Identity());
+  const fcl::Transform3d X_MB = pose(Eigen::Vector3d(0, 0.1168 + 0.3 + 0.05, 0), Eigen::AngleAxisd::Identity());
   EXPECT_NEAR(distanceOf(flange_link, X_WC, small_box, X_MB, fcl::GST_INDEP), 0.3, 1e-9);
   const double libccd_flange = distanceOf(flange_link, X_WC, small_box, X_MB, fcl::GST_LIBCCD);
   if (std::abs(libccd_flange - 0.3) > 1e-6) {
-    std::cout << "[ known    ] GST_LIBCCD gives " << libccd_flange
-              << " m for 0.3 m from the wrist3 flange face\n";
+    std::cout << "[ known    ] GST_LIBCCD gives " << libccd_flange << " m for 0.3 m from the wrist3 flange face\n";
   }
 }
 
@@ -340,10 +331,8 @@ TEST(FclShapes, GenericPosesAgainstMinkowskiReference) {
   if (!dir.empty()) {
     for (const std::string robot : {"ur10e", "ur5"}) {
       for (const auto& mesh_name : embeddedLinkMeshNames()) {
-        const TriangleMesh mesh =
-            loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
-        hulls.emplace_back("UR " + robot + "/" + mesh_name,
-                           limitHullVertices(computeConvexHull(mesh.vertices), 64));
+        const TriangleMesh mesh = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+        hulls.emplace_back("UR " + robot + "/" + mesh_name, limitHullVertices(computeConvexHull(mesh.vertices), 64));
       }
     }
   }
@@ -396,9 +385,8 @@ TEST(FclShapes, MeshObstacleDistance) {
   for (const double x0 : {0.0, 2.0}) {
     const int first = static_cast<int>(mesh.vertices.size());
     for (int i = 0; i < 8; ++i) mesh.vertices.emplace_back(x0 + (i & 1), (i >> 1) & 1, (i >> 2) & 1);
-    const std::vector<std::array<int, 3>> cube = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6},
-                                                  {0, 1, 4}, {1, 5, 4}, {2, 6, 3}, {3, 6, 7},
-                                                  {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    const std::vector<std::array<int, 3>> cube = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                                  {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
     for (const auto& t : cube) mesh.triangles.push_back({first + t[0], first + t[1], first + t[2]});
   }
   const auto obstacle = makeFclMesh(mesh);
@@ -408,10 +396,8 @@ TEST(FclShapes, MeshObstacleDistance) {
     SCOPED_TRACE(solverName(solver));
     const fcl::Transform3d X_WS = pose(Eigen::Vector3d(1.4, 0.5, 0.5), Eigen::AngleAxisd::Identity());
     EXPECT_NEAR(distanceOf(obstacle, fcl::Transform3d::Identity(), sphere, X_WS, solver), 0.4 - 0.2, 1e-4);
-    const fcl::Transform3d X_WS_corner =
-        pose(Eigen::Vector3d(-0.3, -0.4, 0.5), Eigen::AngleAxisd::Identity());
-    EXPECT_NEAR(distanceOf(obstacle, fcl::Transform3d::Identity(), sphere, X_WS_corner, solver), 0.5 - 0.2,
-                1e-4);
+    const fcl::Transform3d X_WS_corner = pose(Eigen::Vector3d(-0.3, -0.4, 0.5), Eigen::AngleAxisd::Identity());
+    EXPECT_NEAR(distanceOf(obstacle, fcl::Transform3d::Identity(), sphere, X_WS_corner, solver), 0.5 - 0.2, 1e-4);
   }
 }
 

@@ -104,18 +104,17 @@ TEST(MeshIo, BinaryStlRoundTrip) {
 }
 
 TEST(MeshIo, AsciiStlIsJoinedAndScaled) {
-  const std::string path =
-      writeTextFile("tetra_ascii.stl",
-                    "solid tetra\n"
-                    " facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n"
-                    "   vertex 1 0 0\n  endloop\n endfacet\n"
-                    " facet normal 0 -1 0\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
-                    "   vertex 0 0 1\n  endloop\n endfacet\n"
-                    " facet normal -1 0 0\n  outer loop\n   vertex 0 0 0\n   vertex 0 0 1\n"
-                    "   vertex 0 1 0\n  endloop\n endfacet\n"
-                    " facet normal 1 1 1\n  outer loop\n   vertex 1 0 0\n   vertex 0 1 0\n"
-                    "   vertex 0 0 1\n  endloop\n endfacet\n"
-                    "endsolid tetra\n");
+  const std::string path = writeTextFile("tetra_ascii.stl",
+                                         "solid tetra\n"
+                                         " facet normal 0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n"
+                                         "   vertex 1 0 0\n  endloop\n endfacet\n"
+                                         " facet normal 0 -1 0\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+                                         "   vertex 0 0 1\n  endloop\n endfacet\n"
+                                         " facet normal -1 0 0\n  outer loop\n   vertex 0 0 0\n   vertex 0 0 1\n"
+                                         "   vertex 0 1 0\n  endloop\n endfacet\n"
+                                         " facet normal 1 1 1\n  outer loop\n   vertex 1 0 0\n   vertex 0 1 0\n"
+                                         "   vertex 0 0 1\n  endloop\n endfacet\n"
+                                         "endsolid tetra\n");
   const TriangleMesh tetra = loadTriangleMesh(path, Eigen::Vector3d(2.0, 3.0, 4.0));
   EXPECT_EQ(tetra.vertices.size(), 4u);
   EXPECT_EQ(tetra.triangles.size(), 4u);
@@ -127,11 +126,10 @@ TEST(MeshIo, AsciiStlIsJoinedAndScaled) {
 }
 
 TEST(MeshIo, ObjQuadsAreTriangulated) {
-  const std::string path =
-      writeTextFile("cube.obj",
-                    "o cube\n"
-                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
-                    "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
+  const std::string path = writeTextFile("cube.obj",
+                                         "o cube\n"
+                                         "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                                         "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
   const TriangleMesh cube = loadTriangleMesh(path);
   EXPECT_EQ(cube.vertices.size(), 8u);
   EXPECT_EQ(cube.triangles.size(), 12u);
@@ -205,9 +203,8 @@ TEST(MeshIo, ErrorsNameTheFile) {
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find(only_lines), std::string::npos) << error.what();
   }
-  EXPECT_THROW(
-      writeBinaryStl((scratchDir() / "no_such_dir" / "x.stl").string(), unitCube(Eigen::Vector3d::Zero())),
-      std::runtime_error);
+  EXPECT_THROW(writeBinaryStl((scratchDir() / "no_such_dir" / "x.stl").string(), unitCube(Eigen::Vector3d::Zero())),
+               std::runtime_error);
   TriangleMesh broken = unitCube(Eigen::Vector3d::Zero());
   broken.triangles[3][1] = 8;
   EXPECT_THROW(writeBinaryStl((scratchDir() / "broken.stl").string(), broken), std::invalid_argument);
@@ -215,14 +212,11 @@ TEST(MeshIo, ErrorsNameTheFile) {
 
 TEST(MeshIo, UrCollisionMeshesAreJoined) {
   const std::string dir = urDescriptionDir();
-  if (dir.empty())
-    GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
+  if (dir.empty()) GTEST_SKIP() << "UR meshes not found: set CDIK_SHARED_DIR to the folder holding data/ur_description";
   for (const std::string robot : {"ur10e", "ur5"}) {
-    for (const std::string mesh_name :
-         {"base", "shoulder", "upperarm", "forearm", "wrist1", "wrist2", "wrist3"}) {
+    for (const std::string mesh_name : {"base", "shoulder", "upperarm", "forearm", "wrist1", "wrist2", "wrist3"}) {
       SCOPED_TRACE(robot + "/" + mesh_name);
-      const TriangleMesh mesh =
-          loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
+      const TriangleMesh mesh = loadTriangleMesh(dir + "/meshes/" + robot + "/collision/" + mesh_name + ".stl");
       ASSERT_FALSE(mesh.triangles.empty());
       // Unshared STL corners would give 3 vertices a triangle; a closed mesh has about one per two triangles.
       EXPECT_LT(mesh.vertices.size(), mesh.triangles.size());

@@ -52,9 +52,10 @@ TEST(MotionCore, KeepsTheClearanceFromCollisionFreeStatesTowardsRandomTargets) {
       ChainTarget target;
       target.valid = true;
       target.X_ST.translation() = Eigen::Vector3d(0.3 * unit(rng), -0.8 + 0.25 * unit(rng), 0.3 * unit(rng));
-      target.X_ST.linear() = (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
-                              Eigen::AngleAxisd(0.6 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()))
-                                 .toRotationMatrix();
+      target.X_ST.linear() =
+          (Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()) *
+           Eigen::AngleAxisd(0.6 * unit(rng), Eigen::Vector3d(unit(rng), unit(rng), unit(rng)).normalized()))
+              .toRotationMatrix();
       input.targets[0] = target;
       for (int k = 0; k < 250; ++k) {
         step(f.model, config, ws, input, output);
@@ -63,7 +64,8 @@ TEST(MotionCore, KeepsTheClearanceFromCollisionFreeStatesTowardsRandomTargets) {
         ++cycles;
         if (output.chains[0].constraints_active) ++active_cycles;
         worst_obstacle_violation = std::max(worst_obstacle_violation, config.clearance - output.chains[0].min_distance);
-        worst_self_violation = std::max(worst_self_violation, config.self_clearance - output.chains[0].min_self_distance);
+        worst_self_violation =
+            std::max(worst_self_violation, config.self_clearance - output.chains[0].min_self_distance);
       }
     }
   }
@@ -167,8 +169,8 @@ TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
   EXPECT_NEAR(output.chains[0].min_distance, config.clearance, 2e-4);
   EXPECT_TRUE(output.chains[0].constraints_active);
   EXPECT_TRUE(output.pgs.converged);
-  EXPECT_LE(output.pgs.residual, config.pgs_tolerance) << output.pgs.iterations << " iterations, "
-                                                       << output.contact_count << " contacts";
+  EXPECT_LE(output.pgs.residual, config.pgs_tolerance)
+      << output.pgs.iterations << " iterations, " << output.contact_count << " contacts";
 }
 
 TEST(MotionCore, RuntimeAttachedShapesAreAvoidedAndCanBeRemoved) {
@@ -240,7 +242,8 @@ TEST(MotionCore, BimanualChainsAvoidEachOther) {
     input.q = output.q_command;
     input.qd = output.qd_command;
     for (int c = 0; c < 2; ++c) {
-      worst = std::max(worst, f.scene.config.self_clearance - output.chains[static_cast<std::size_t>(c)].min_self_distance);
+      worst =
+          std::max(worst, f.scene.config.self_clearance - output.chains[static_cast<std::size_t>(c)].min_self_distance);
     }
   }
   EXPECT_TRUE(output.chains[0].constraints_active || output.chains[1].constraints_active);

@@ -32,8 +32,7 @@ Eigen::VectorXd exactLcpSolution(const Eigen::MatrixXd& G, const Eigen::VectorXd
       for (std::size_t r = 0; r < active.size(); ++r) lambda[active[r]] = lambda_a[static_cast<Eigen::Index>(r)];
     }
     const Eigen::VectorXd w = G * lambda - eta;
-    if ((lambda.array() >= -1e-12).all() && (w.array() >= -1e-10).all() &&
-        std::abs(lambda.dot(w)) < 1e-10) {
+    if ((lambda.array() >= -1e-12).all() && (w.array() >= -1e-10).all() && std::abs(lambda.dot(w)) < 1e-10) {
       return lambda;
     }
   }

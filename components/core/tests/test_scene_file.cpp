@@ -66,8 +66,9 @@ TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
 
 TEST(SceneFile, StructuralErrorsArePrecise) {
   EXPECT_NE(errorOf("robots: []\n").find("robots: expected a non-empty list"), std::string::npos);
-  EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur7\n    tool_link: tool0\n").find("no embedded robot 'ur7'"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("robots:\n  - name: arm\n    urdf: embedded:ur7\n    tool_link: tool0\n").find("no embedded robot 'ur7'"),
+      std::string::npos);
   EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur5\n").find("robots[0].tool_link: is required"),
             std::string::npos);
   EXPECT_NE(errorOf("robots:\n  - name: arm\n    urdf: embedded:ur5\n    tool_link: hand\n").find("tool link 'hand'"),
@@ -76,9 +77,11 @@ TEST(SceneFile, StructuralErrorsArePrecise) {
             std::string::npos);
   EXPECT_NE(errorOf(std::string(kMinimal) + "    default_posture: [0, 0, 0, 0, 0, 9]\n").find("outside its limits"),
             std::string::npos);
-  EXPECT_NE(errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    box: [0.1, 0, 0.1]\n").find("obstacles[0].box"),
-            std::string::npos);
-  EXPECT_NE(errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    mesh: /nonexistent/m.stl\n").find("/nonexistent/m.stl"),
+  EXPECT_NE(
+      errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    box: [0.1, 0, 0.1]\n").find("obstacles[0].box"),
+      std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "obstacles:\n  - name: b\n    mesh: /nonexistent/m.stl\n")
+                .find("/nonexistent/m.stl"),
             std::string::npos);
   EXPECT_NE(errorOf("robots: {\n").find("not valid YAML"), std::string::npos);
 }

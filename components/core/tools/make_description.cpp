@@ -37,8 +37,7 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(mesh_dir);
       std::filesystem::create_directories(package / "urdf");
       for (const std::string& mesh : cdik::core::embeddedLinkMeshNames()) {
-        cdik::core::writeBinaryStl((mesh_dir / (mesh + ".stl")).string(),
-                                   cdik::core::embeddedLinkMesh(robot, mesh));
+        cdik::core::writeBinaryStl((mesh_dir / (mesh + ".stl")).string(), cdik::core::embeddedLinkMesh(robot, mesh));
       }
       const std::string prefix = "package://cdik_description/meshes/" + robot + "/collision/";
       writeText(package / "urdf" / (robot + ".urdf"), cdik::core::embeddedRobotUrdf(robot, prefix));

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   std::string out_path;
   app.add_option("--out", out_path, "output CSV")->required();
   app.add_option("--speed", options.linear_speed, "mean speed along the faces, m/s")->check(CLI::PositiveNumber);
-  app.add_option("--angular-speed", options.angular_speed, "mean rate about the edges, rad/s")->check(CLI::PositiveNumber);
+  app.add_option("--angular-speed", options.angular_speed, "mean rate about the edges, rad/s")
+      ->check(CLI::PositiveNumber);
   app.add_option("--chain", options.chain, "chain name");
   CLI11_PARSE(app, argc, argv);
   try {

@@ -42,7 +42,8 @@ int main(int argc, char** argv) {
     for (const std::string& assignment : overrides) {
       const std::size_t equals = assignment.find('=');
       const auto* spec = cdik::core::findParameterSpec(assignment.substr(0, equals));
-      if (equals == std::string::npos || spec == nullptr) throw std::invalid_argument("--param " + assignment + ": unknown");
+      if (equals == std::string::npos || spec == nullptr)
+        throw std::invalid_argument("--param " + assignment + ": unknown");
       const double value = std::stod(assignment.substr(equals + 1));
       const std::string problem = cdik::core::checkParameterValue(*spec, value);
       if (!problem.empty()) throw std::invalid_argument("--param: " + problem);
@@ -56,10 +57,11 @@ int main(int argc, char** argv) {
       std::filesystem::create_directories(out_dir);
       cdik::tools::writeTrajectoryCsv(out_dir + "/circumnavigation.csv", reference);
     }
-    std::cout << "TABLE I (cdik): obstacle circumnavigation, ur10e_box, " << meshes << ", 125 Hz, T = "
-              << scene.config.horizon << " s, reference " << reference.back().t << " s at " << speed * 1e3
-              << " mm/s mean\n";
-    std::cout << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) | cycle us (med/p99)\n";
+    std::cout << "TABLE I (cdik): obstacle circumnavigation, ur10e_box, " << meshes
+              << ", 125 Hz, T = " << scene.config.horizon << " s, reference " << reference.back().t << " s at "
+              << speed * 1e3 << " mm/s mean\n";
+    std::cout
+        << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) | cycle us (med/p99)\n";
     for (double clearance_mm : clearances_mm) {
       cdik::core::ControllerConfig config = scene.config;
       config.clearance = clearance_mm * 1e-3;
@@ -74,7 +76,8 @@ int main(int argc, char** argv) {
       std::size_t cursor = 0;
       cdik::tools::runTracker(model, config, reference, cdik::tools::TrackerOptions{},
                               [&](const cdik::tools::TrackedRow& row) {
-                                while (cursor + 1 < reference.size() && reference[cursor + 1].t <= row.t + 1e-12) ++cursor;
+                                while (cursor + 1 < reference.size() && reference[cursor + 1].t <= row.t + 1e-12)
+                                  ++cursor;
                                 cdik::tools::TrackingPoint point;
                                 point.t = row.t;
                                 point.X_ST_reference = reference[cursor].X_ST;

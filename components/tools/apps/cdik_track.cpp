@@ -19,7 +19,8 @@ int main(int argc, char** argv) {
   app.add_option("--trajectory", trajectory_path, "input CSV: t,chain,x,y,z,qx,qy,qz,qw")->required();
   app.add_option("--out", out_path, "output CSV, one row per cycle per chain")->required();
   app.add_option("--clearance", clearance, "obstacle clearance rho_0 in m (overrides the scene's)");
-  app.add_option("--settle", settle, "seconds of tracking the first sample before t = 0")->check(CLI::NonNegativeNumber);
+  app.add_option("--settle", settle, "seconds of tracking the first sample before t = 0")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--initial-q", initial_q, "start joint positions of the whole scene, rad (else a collision-free IK)")
       ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
@@ -37,13 +38,16 @@ int main(int argc, char** argv) {
     const auto samples = cdik::tools::readTrajectoryCsv(trajectory_path, chains);
     cdik::tools::TrackerOptions options;
     options.settle = settle;
-    if (!initial_q.empty()) options.initial_q = Eigen::Map<const Eigen::VectorXd>(initial_q.data(), static_cast<Eigen::Index>(initial_q.size()));
+    if (!initial_q.empty())
+      options.initial_q =
+          Eigen::Map<const Eigen::VectorXd>(initial_q.data(), static_cast<Eigen::Index>(initial_q.size()));
     std::ofstream out(out_path);
     if (!out) throw std::runtime_error("cannot write " + out_path);
     cdik::tools::writeTrackHeader(out, model);
     const double end = samples.back().t;
     const auto summary = cdik::tools::runTracker(
-        model, scene.config, samples, options, [&](const cdik::tools::TrackedRow& row) { writeTrackRow(out, model, row); },
+        model, scene.config, samples, options,
+        [&](const cdik::tools::TrackedRow& row) { writeTrackRow(out, model, row); },
         [&](double t) { std::cerr << "cdik-track: t = " << t << " / " << end << " s\r" << std::flush; });
     std::cerr << "\n";
     std::cout << "cdik-track: scene " << scene.source << ", clearance " << scene.config.clearance << " m, "

@@ -50,7 +50,8 @@ Scenario makeBimanual() {
     for (int c = 0; c < 2; ++c) {
       t[static_cast<std::size_t>(c)].valid = true;
       t[static_cast<std::size_t>(c)].X_ST = start[static_cast<std::size_t>(c)];
-      t[static_cast<std::size_t>(c)].X_ST.translation() += phase * (centre - start[static_cast<std::size_t>(c)].translation());
+      t[static_cast<std::size_t>(c)].X_ST.translation() +=
+          phase * (centre - start[static_cast<std::size_t>(c)].translation());
     }
     s.targets.push_back(t);
   }

@@ -32,8 +32,8 @@ std::vector<PoseSample> makeCircumnavigation(const CircumnavigationOptions& opti
   const Eigen::Vector3d edge_down = c + Eigen::Vector3d(-x_inner, h.y(), h.z());
   const Eigen::Vector3d finish = c + Eigen::Vector3d(-h.x(), h.y(), -h.z());
   const std::vector<Keyframe> keys = {
-      {start, q_front},       {edge_up, q_front},   {edge_up, q_top},     {top_far_right, q_top},
-      {top_far_left, q_top},  {edge_down, q_top},   {edge_down, q_front}, {finish, q_front},
+      {start, q_front},      {edge_up, q_front}, {edge_up, q_top},     {top_far_right, q_top},
+      {top_far_left, q_top}, {edge_down, q_top}, {edge_down, q_front}, {finish, q_front},
   };
   // Durations: translations at linear_speed, rotations at angular_speed.
   std::vector<double> times = {options.dwell};

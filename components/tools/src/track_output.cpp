@@ -28,12 +28,14 @@ std::vector<std::string> jointColumns(const core::SceneModel& model) {
 
 std::string closestPairName(const core::SceneModel& model, const core::ChainReport& report) {
   if (report.closest_pair < 0) {
-    return report.closest_body_a < 0 ? std::string("-")
-                                     : model.robot_bodies[static_cast<std::size_t>(report.closest_body_a)].name + "~map";
+    return report.closest_body_a < 0
+               ? std::string("-")
+               : model.robot_bodies[static_cast<std::size_t>(report.closest_body_a)].name + "~map";
   }
   const core::CollisionPair& pair = model.pairs[static_cast<std::size_t>(report.closest_pair)];
-  const std::string& b = pair.kind == core::PairKind::kSelf ? model.robot_bodies[static_cast<std::size_t>(pair.body_b)].name
-                                                            : model.obstacles[static_cast<std::size_t>(pair.body_b)].name;
+  const std::string& b = pair.kind == core::PairKind::kSelf
+                             ? model.robot_bodies[static_cast<std::size_t>(pair.body_b)].name
+                             : model.obstacles[static_cast<std::size_t>(pair.body_b)].name;
   return model.robot_bodies[static_cast<std::size_t>(pair.body_a)].name + "~" + b;
 }
 
@@ -62,9 +64,9 @@ void writeTrackRow(std::ostream& out, const core::SceneModel& model, const Track
   const Eigen::Quaterniond q(X.linear());
   const core::ChainReport& report = output.chains[static_cast<std::size_t>(row.chain)];
   out << ',' << X.translation().x() << ',' << X.translation().y() << ',' << X.translation().z() << ',' << q.x() << ','
-      << q.y() << ',' << q.z() << ',' << q.w() << ',' << report.min_distance << ',' << (report.constraints_active ? 1 : 0)
-      << ',' << std::setprecision(4) << output.total_time_us << ',' << output.ik_time_us << ',' << output.cds_time_us
-      << ',' << closestPairName(model, report) << '\n';
+      << q.y() << ',' << q.z() << ',' << q.w() << ',' << report.min_distance << ','
+      << (report.constraints_active ? 1 : 0) << ',' << std::setprecision(4) << output.total_time_us << ','
+      << output.ik_time_us << ',' << output.cds_time_us << ',' << closestPairName(model, report) << '\n';
 }
 
 }  // namespace cdik::tools

@@ -90,8 +90,8 @@ void writeTrajectoryCsv(const std::string& path, const std::vector<PoseSample>& 
   for (const PoseSample& s : samples) {
     const Eigen::Quaterniond q(s.X_ST.linear());
     const Eigen::Vector3d p = s.X_ST.translation();
-    out << s.t << ',' << s.chain << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.x() << ',' << q.y()
-        << ',' << q.z() << ',' << q.w() << '\n';
+    out << s.t << ',' << s.chain << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.x() << ',' << q.y() << ','
+        << q.z() << ',' << q.w() << '\n';
   }
 }
 

@@ -1,8 +1,8 @@
 // The trajectory reader's rejections, the circumnavigation reference's geometry, and the metrics.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #include <fstream>
 
@@ -35,7 +35,8 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(TrajectoryCsv, ReadsValidFilesAndRoundTrips) {
-  const std::string path = writeTemp("t,chain,x,y,z,qx,qy,qz,qw\n0,arm,0.1,0.2,0.3,0,0,0,1\n0.008,arm,0.1,0.2,0.31,0,0,0.7071068,0.7071068\n");
+  const std::string path = writeTemp(
+      "t,chain,x,y,z,qx,qy,qz,qw\n0,arm,0.1,0.2,0.3,0,0,0,1\n0.008,arm,0.1,0.2,0.31,0,0,0.7071068,0.7071068\n");
   const auto samples = readTrajectoryCsv(path, {"arm"});
   ASSERT_EQ(samples.size(), 2u);
   EXPECT_DOUBLE_EQ(samples[1].X_ST.translation().z(), 0.31);

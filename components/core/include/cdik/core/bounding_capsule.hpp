@@ -3,8 +3,8 @@
 // (a UR10e upper arm is 0.6 m), so enclosing spheres would let almost every link-link pair through; a capsule
 // around the principal axis hugs them, and capsule-capsule distance is a cheap closed form.
 
-#include <Eigen/Core>
 #include <fcl/geometry/collision_geometry.h>
+#include <Eigen/Core>
 
 namespace cdik::core {
 

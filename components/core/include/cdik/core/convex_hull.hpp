@@ -63,8 +63,7 @@ ConvexHull computeConvexHull(const std::vector<Eigen::Vector3d>& points);
 /// result from the original hull. Measured on UR's collision meshes: 0.1-5.1 mm at 64 vertices, 3-11 mm
 /// at 32. When `hull` already has at most `max_vertices` vertices it is returned unchanged (margin 0). Throws
 /// std::invalid_argument when max_vertices < 4 or `hull` has fewer than 4 vertices.
-ConvexHull limitHullVertices(const ConvexHull& hull, std::size_t max_vertices,
-                             double* added_margin = nullptr);
+ConvexHull limitHullVertices(const ConvexHull& hull, std::size_t max_vertices, double* added_margin = nullptr);
 
 /// Largest signed distance of `point` from the hull's face planes: max over triangles f of n_f . p - d_f
 /// (unit outward normals). Inside it is minus the distance to the boundary; outside it is positive and a

@@ -2,18 +2,18 @@
 // The interface through which obstacles that change at run time (an OctoMap snapshot, for one) give the
 // constrained-dynamics solver contacts, exactly as static obstacles do.
 
-#include <Eigen/Core>
 #include <fcl/geometry/collision_geometry.h>
 #include <fcl/math/geometry.h>
+#include <Eigen/Core>
 
 namespace cdik::core {
 
 /// The nearest point pair between a robot body and one obstacle of a source. Frame: scene S.
 struct ObstacleHit {
-  double distance = 0.0;       ///< signed distance, m
-  Eigen::Vector3d p_SoA_S;     ///< nearest point on the robot body
-  Eigen::Vector3d p_SoB_S;     ///< nearest point on the obstacle
-  Eigen::Vector3d normal_S;    ///< unit normal pushing the robot body away from the obstacle
+  double distance = 0.0;     ///< signed distance, m
+  Eigen::Vector3d p_SoA_S;   ///< nearest point on the robot body
+  Eigen::Vector3d p_SoB_S;   ///< nearest point on the obstacle
+  Eigen::Vector3d normal_S;  ///< unit normal pushing the robot body away from the obstacle
 };
 
 class DynamicObstacleSource {

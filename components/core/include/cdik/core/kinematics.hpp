@@ -23,8 +23,8 @@ struct ChainKinematics {
 void forwardKinematics(const ChainModel& chain, const double* q, ChainKinematics& kinematics);
 
 /// 3 x n Jacobian of the velocity of point p (in S, fixed to link `link`): columns of joints after the link are 0.
-void pointJacobian(const ChainModel& chain, const ChainKinematics& kinematics, int link,
-                   const Eigen::Vector3d& p_SoP_S, Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>& Jv);
+void pointJacobian(const ChainModel& chain, const ChainKinematics& kinematics, int link, const Eigen::Vector3d& p_SoP_S,
+                   Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>& Jv);
 
 /// 6 x n geometric Jacobian of the tool frame (rows: linear velocity of its origin, angular velocity; in S).
 void toolJacobian(const ChainModel& chain, const ChainKinematics& kinematics, ChainJacobian& J);

@@ -27,8 +27,7 @@ struct TriangleMesh {
 /// triangles that collapse to fewer than three distinct vertices are dropped.
 /// Throws std::runtime_error naming `path` and assimp's reason when the file cannot be read, and when it
 /// holds no triangles (e.g. only points or lines).
-TriangleMesh loadTriangleMesh(const std::string& path,
-                              const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
+TriangleMesh loadTriangleMesh(const std::string& path, const Eigen::Vector3d& scale = Eigen::Vector3d::Ones());
 
 /// Writes `mesh` as a binary STL (little-endian, float32 coordinates: about 7 significant digits survive,
 /// i.e. well under a micrometre for link-sized meshes in metres). Facet normals are computed from the

@@ -8,12 +8,12 @@
 // Delta q = T^2 W^-1 J_N^T lambda of eq. (6) is the one that moves the tool the least, which is what keeps
 // the tool on the reference while the links are pushed out to the clearance.
 
-#include <Eigen/Cholesky>
-#include <Eigen/Geometry>
 #include <fcl/narrowphase/collision_request.h>
 #include <fcl/narrowphase/collision_result.h>
 #include <fcl/narrowphase/distance_request.h>
 #include <fcl/narrowphase/distance_result.h>
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -49,10 +49,10 @@ struct ChainTarget {
 };
 
 struct StepInput {
-  std::array<ChainTarget, kMaxChains> targets;  ///< one per chain, in model order
-  SceneVector q;                                ///< current joint positions of the scene
-  SceneVector qd;                               ///< current joint velocities
-  bool hold = false;                            ///< decelerate every chain to rest (still collision-safe)
+  std::array<ChainTarget, kMaxChains> targets;               ///< one per chain, in model order
+  SceneVector q;                                             ///< current joint positions of the scene
+  SceneVector qd;                                            ///< current joint velocities
+  bool hold = false;                                         ///< decelerate every chain to rest (still collision-safe)
   const DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
 };
 
@@ -61,15 +61,15 @@ struct StepInput {
 inline constexpr int kManifoldSlots = 5;
 
 struct Contact {
-  int pair = -1;                 ///< index into SceneModel::pairs, or -1 for a dynamic obstacle
-  int feature = 0;               ///< 0: the pair's nearest point; 1..4: a manifold probe
-  int body_a = -1;               ///< robot body
-  int body_b = -1;               ///< robot body (self pair) or -1
-  double distance = 0.0;         ///< signed distance now, m
-  double clearance = 0.0;        ///< clearance of this pair, m
-  Eigen::Vector3d normal_S;      ///< unit normal that pushes body a away from b
-  Eigen::Vector3d p_SoA_S;       ///< nearest point on body a
-  Eigen::Vector3d p_SoB_S;       ///< nearest point on b
+  int pair = -1;             ///< index into SceneModel::pairs, or -1 for a dynamic obstacle
+  int feature = 0;           ///< 0: the pair's nearest point; 1..4: a manifold probe
+  int body_a = -1;           ///< robot body
+  int body_b = -1;           ///< robot body (self pair) or -1
+  double distance = 0.0;     ///< signed distance now, m
+  double clearance = 0.0;    ///< clearance of this pair, m
+  Eigen::Vector3d normal_S;  ///< unit normal that pushes body a away from b
+  Eigen::Vector3d p_SoA_S;   ///< nearest point on body a
+  Eigen::Vector3d p_SoB_S;   ///< nearest point on b
 };
 
 struct ChainReport {
@@ -80,17 +80,17 @@ struct ChainReport {
   int closest_body_a = -1;         ///< robot body of that distance, -1 if none
   double min_self_distance = 0.0;  ///< smallest link-link (same or other chain) distance, m, as above
   int closest_self_pair = -1;
-  bool constraints_active = false; ///< some contact of this chain had lambda > 0
+  bool constraints_active = false;  ///< some contact of this chain had lambda > 0
   int contact_count = 0;
   bool target_valid = false;
 };
 
 struct StepOutput {
-  SceneVector q_command;       ///< joint positions to command at the end of this cycle
-  SceneVector qd_command;      ///< joint velocities to command
-  SceneVector qdd_command;     ///< the optimal control action u = qdd_0
-  SceneVector q_clik;          ///< q + T qd_d: the CLIK prediction before the CDS
-  SceneVector q_predicted;     ///< q(X+): the physically plausible prediction of eq. (6)
+  SceneVector q_command;    ///< joint positions to command at the end of this cycle
+  SceneVector qd_command;   ///< joint velocities to command
+  SceneVector qdd_command;  ///< the optimal control action u = qdd_0
+  SceneVector q_clik;       ///< q + T qd_d: the CLIK prediction before the CDS
+  SceneVector q_predicted;  ///< q(X+): the physically plausible prediction of eq. (6)
   std::array<ChainReport, kMaxChains> chains;
   std::array<Eigen::Isometry3d, kMaxChains> X_ST_command;  ///< the tool at q_command
   int contact_count = 0;
@@ -113,9 +113,9 @@ class Workspace {
   std::array<ChainKinematics, kMaxChains> kinematics;
   std::vector<fcl::Transform3d> X_S_robot_geometry;  ///< per robot body
   std::vector<fcl::Transform3d> X_S_obstacle_geometry;
-  std::vector<Eigen::Vector3d> p_S_robot_center;      ///< bounding-sphere centres per robot body
-  std::vector<double> body_speed_bound;               ///< m/s, per robot body, this cycle
-  std::vector<double> lambda_by_pair;                 ///< warm start of PGS, by pair and manifold slot
+  std::vector<Eigen::Vector3d> p_S_robot_center;  ///< bounding-sphere centres per robot body
+  std::vector<double> body_speed_bound;           ///< m/s, per robot body, this cycle
+  std::vector<double> lambda_by_pair;             ///< warm start of PGS, by pair and manifold slot
   std::array<Contact, kMaxContacts> contacts;
   int contact_count = 0;
   ContactJacobian J_N;
@@ -129,15 +129,15 @@ class Workspace {
   std::array<ChainJacobian, kMaxChains> J_tool;
   ChainMatrix M;
   SceneVector qd_desired;
-  fcl::DistanceRequestd request_fast;    ///< GJK without signed distance: allocation-free
+  fcl::DistanceRequestd request_fast;  ///< GJK without signed distance: allocation-free
   fcl::DistanceResultd result;
   fcl::CollisionRequestd collision_request;  ///< penetration depth of overlapping pairs only
   fcl::CollisionResultd collision_result;
 };
 
 /// One cycle. Never throws. `output` is fully written on return.
-StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspace& workspace,
-                const StepInput& input, StepOutput& output) noexcept;
+StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspace& workspace, const StepInput& input,
+                StepOutput& output) noexcept;
 
 /// Runtime-attached shapes (a grasped object, a gripper): puts `geometry` (convex, in its frame G) at X_LG on
 /// link `link` of chain `chain` in attachment slot `slot` (SceneSpec::attachment_slots per chain), or empties the

@@ -17,9 +17,9 @@ struct ShapeSpec {
   enum class Type { kBox, kSphere, kCylinder, kMesh };
   Type type = Type::kBox;
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< full edge lengths, m
-  double radius = 0.0;                                  ///< sphere, cylinder, m
-  double length = 0.0;                                  ///< cylinder along its z axis, m
-  std::string mesh_uri;                                 ///< package://, file:// or a path
+  double radius = 0.0;                                 ///< sphere, cylinder, m
+  double length = 0.0;                                 ///< cylinder along its z axis, m
+  std::string mesh_uri;                                ///< package://, file:// or a path
   Eigen::Vector3d mesh_scale = Eigen::Vector3d::Ones();
   bool convex_hull = false;  ///< meshes: use their convex hull instead of the (non-convex) triangle mesh
 };

@@ -15,12 +15,12 @@
 namespace cdik::core {
 
 struct SceneFile {
-  std::string source;       ///< the file path or "embedded:<name>"
-  std::string scene_frame = "world";  ///< name of the scene frame S
+  std::string source;                                     ///< the file path or "embedded:<name>"
+  std::string scene_frame = "world";                      ///< name of the scene frame S
   std::map<std::string, Eigen::Isometry3d> fixed_frames;  ///< named frames F: X_SF
   SceneSpec spec;
   ControllerConfig config;
-  std::map<std::string, std::vector<double>> initial_q;   ///< per chain, optional
+  std::map<std::string, std::vector<double>> initial_q;  ///< per chain, optional
 };
 
 /// Loads `name_or_path`: an embedded scene name (see embeddedSceneNames()) or a YAML file path.

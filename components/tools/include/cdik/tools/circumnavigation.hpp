@@ -15,10 +15,10 @@ namespace cdik::tools {
 struct CircumnavigationOptions {
   Eigen::Vector3d box_center_S{0.0, -0.8, 0.0};  ///< m, the paper's box
   Eigen::Vector3d box_size{0.36, 0.24, 0.36};    ///< m
-  double linear_speed = 0.05;                     ///< m/s along the faces
-  double angular_speed = 0.785;                   ///< rad/s about the edges
-  double dwell = 1.0;                             ///< s at rest at the start and at the end
-  double sample_rate = 125.0;                     ///< Hz, the operator's sampling
+  double linear_speed = 0.05;                    ///< m/s along the faces
+  double angular_speed = 0.785;                  ///< rad/s about the edges
+  double dwell = 1.0;                            ///< s at rest at the start and at the end
+  double sample_rate = 125.0;                    ///< Hz, the operator's sampling
   std::string chain = "arm";
 };
 

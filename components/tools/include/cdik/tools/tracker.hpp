@@ -13,9 +13,9 @@
 namespace cdik::tools {
 
 struct TrackerOptions {
-  double settle = 2.0;                        ///< s of tracking the first samples before t = 0 (not reported)
-  std::optional<core::SceneVector> initial_q; ///< else: collision-free IK of the first samples
-  double end_time = -1.0;                     ///< s; < 0: the last sample's time
+  double settle = 2.0;                         ///< s of tracking the first samples before t = 0 (not reported)
+  std::optional<core::SceneVector> initial_q;  ///< else: collision-free IK of the first samples
+  double end_time = -1.0;                      ///< s; < 0: the last sample's time
   const core::DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
 };
 
@@ -28,7 +28,7 @@ struct TrackedRow {
 
 struct TrackerSummary {
   core::SceneVector initial_q;
-  std::string initial_q_origin;   ///< "given" or "collision-free IK (n starts, m solutions)"
+  std::string initial_q_origin;  ///< "given" or "collision-free IK (n starts, m solutions)"
   double initial_min_distance = 0.0;
   long cycles = 0;
   long non_ok_cycles = 0;

@@ -11,10 +11,10 @@ namespace cdik::tools {
 
 /// One cycle of one chain: reference and achieved tool poses (scene frame) and the reported minimum distance.
 struct TrackingPoint {
-  double t = 0.0;                      ///< s
+  double t = 0.0;  ///< s
   Eigen::Isometry3d X_ST_reference;
   Eigen::Isometry3d X_ST_achieved;
-  double min_distance = 0.0;           ///< m
+  double min_distance = 0.0;  ///< m
 };
 
 struct Spread {
