@@ -17,6 +17,11 @@ using Clock = std::chrono::steady_clock;
 using PointJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxJointsPerChain>;
 
 constexpr double kDelassusRegularisation = 1e-3;
+// Travel added to a body whose shape changed or whose displacement is not finite: larger than any scene, so
+// every distance remembered for it is void.
+constexpr double kTravelVoid = 1e3;
+// Slack of a remembered distance, m: GJK's own tolerance is 1e-9; this keeps the bound on the safe side.
+constexpr double kTravelSlack = 1e-6;
 
 std::size_t warmStartSlot(const Contact& contact) {
   return static_cast<std::size_t>(contact.pair) * kManifoldSlots + static_cast<std::size_t>(contact.feature);
@@ -44,28 +49,46 @@ void placeRobotBodies(const SceneModel& model, Workspace& ws, const SceneVector&
     const CollisionBody& body = ws.robot_bodies[b];
     const Eigen::Isometry3d X_SG =
         ws.kinematics[static_cast<std::size_t>(body.chain)].X_SL[static_cast<std::size_t>(body.link)] * body.X_LG;
+    // How far any point of the body moved since its previous placement: the centre's displacement plus the
+    // chord of the rotation, 2 sin(theta / 2) = sqrt(3 - trace(R_new R_old^T)), times the bounding radius.
+    const Eigen::Vector3d p_SoC_S = X_SG * body.p_GoCenter_G;
+    const double trace = (X_SG.linear() * ws.X_S_robot_geometry[b].linear().transpose()).trace();
+    double moved =
+        (p_SoC_S - ws.p_S_robot_center[b]).norm() + std::sqrt(std::max(0.0, 3.0 - trace)) * body.bounding_radius;
+    if (!(moved < kTravelVoid)) moved = kTravelVoid;
+    ws.body_travel[b] += moved;
     ws.X_S_robot_geometry[b] = X_SG;
-    ws.p_S_robot_center[b] = X_SG * body.p_GoCenter_G;
+    ws.p_S_robot_center[b] = p_SoC_S;
   }
 }
 
-/// An upper bound of the speed of any point of each robot body, m/s, from the joint speeds |qd| and |qd_d|:
-/// sum over the joints that move the body of |qd_j| times the farthest reach of the body from joint j's axis
-/// origin (centre distance + bounding radius).
+/// An upper bound of the speed of any point of each robot body, m/s, at the joint velocities qd and at qd_d
+/// (the larger of the two): a point p of the body moves at v_c + w x (p - c), with v_c the velocity of the
+/// bounding-sphere centre and w the body's angular velocity, so |v_c| + |w| r bounds it (r the bounding
+/// radius). Both come from the actual joint velocity vector, so joints that cancel (shoulder and elbow
+/// moving the tool straight) do not add up: a bound by the sum of |qd_j| times each joint's reach is several
+/// times larger there and makes far, inactive pairs contacts of every cycle.
 void boundBodySpeeds(const SceneModel& model, Workspace& ws, const SceneVector& qd, const SceneVector& qd_desired) {
   for (std::size_t b = 0; b < ws.robot_bodies.size(); ++b) {
     const CollisionBody& body = ws.robot_bodies[b];
     const ChainModel& chain = model.chains[static_cast<std::size_t>(body.chain)];
     const ChainKinematics& kinematics = ws.kinematics[static_cast<std::size_t>(body.chain)];
+    const Eigen::Vector3d& p_SoC_S = ws.p_S_robot_center[b];
     double bound = 0.0;
-    for (int j = 0; j < body.link && j < chain.dof(); ++j) {
-      const int i = chain.dof_offset + j;
-      const double speed = std::max(std::abs(qd[i]), std::abs(qd_desired[i]));
-      const double reach = chain.joints[static_cast<std::size_t>(j)].type == JointType::kRevolute
-                               ? (ws.p_S_robot_center[b] - kinematics.p_SoJo_S[static_cast<std::size_t>(j)]).norm() +
-                                     body.bounding_radius
-                               : 1.0;
-      bound += speed * reach;
+    for (const SceneVector* velocity : {&qd, &qd_desired}) {
+      Eigen::Vector3d v_center = Eigen::Vector3d::Zero();
+      Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+      for (int j = 0; j < body.link && j < chain.dof(); ++j) {
+        const std::size_t k = static_cast<std::size_t>(j);
+        const double rate = (*velocity)[chain.dof_offset + j];
+        if (chain.joints[k].type == JointType::kRevolute) {
+          omega += rate * kinematics.axis_S[k];
+          v_center += rate * kinematics.axis_S[k].cross(p_SoC_S - kinematics.p_SoJo_S[k]);
+        } else {
+          v_center += rate * kinematics.axis_S[k];
+        }
+      }
+      bound = std::max(bound, v_center.norm() + omega.norm() * body.bounding_radius);
     }
     ws.body_speed_bound[b] = bound;
   }
@@ -146,6 +169,8 @@ PairDistance geometryDistance(Workspace& ws, const fcl::CollisionGeometryd& a, c
 struct CollisionScan {
   bool penetration = false;
   bool overflow = false;
+  int distance_queries = 0;  ///< exact narrow-phase queries, probes included
+  int manifold_queries = 0;  ///< of which manifold probes
 };
 
 /// Flat-on-flat and edge-on-flat contacts have no unique nearest point: GJK returns any point of the touching
@@ -176,6 +201,8 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
       tilt.linear() = Eigen::AngleAxisd(sign * kTilt, *axis).toRotationMatrix();
       tilt.translation() = primary.p_SoA_S - tilt.linear() * primary.p_SoA_S;
       ws.result.clear();
+      ++scan.distance_queries;
+      ++scan.manifold_queries;
       fcl::distance(a.geometry.get(), tilt * X_SA, b.geometry.get(), X_SB, ws.request_fast, ws.result);
       if (!(ws.result.min_distance > 0.0)) continue;
       candidates[static_cast<std::size_t>(count++)] = {probe,
@@ -266,7 +293,12 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     const double capsule_bound = segmentDistance(X_SGa * a.capsule.p_GoA_G, X_SGa * a.capsule.p_GoB_G,
                                                  X_SGb * b.capsule.p_GoA_G, X_SGb * b.capsule.p_GoB_G) -
                                  a.capsule.radius - b.capsule.radius;
-    const double lower_bound = std::max(sphere_bound, capsule_bound);
+    // The pair's last exact distance less how far its bodies can have moved since (obstacles are static).
+    const double travel = ws.body_travel[static_cast<std::size_t>(pair.body_a)] +
+                          (self ? ws.body_travel[static_cast<std::size_t>(pair.body_b)] : 0.0);
+    const double remembered_bound =
+        ws.pair_distance_reference[p] - (travel - ws.pair_travel_reference[p]) - kTravelSlack;
+    const double lower_bound = std::max({sphere_bound, capsule_bound, remembered_bound});
     // A pair becomes a contact early enough for the bodies to be slowed before they reach the clearance: the
     // detection range grows by how far they can close in one horizon at their current speed bound.
     const double approach = ws.body_speed_bound[static_cast<std::size_t>(pair.body_a)] +
@@ -280,9 +312,12 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     }
     const fcl::Transform3d& X_SB = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
                                         : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
+    ++scan.distance_queries;
     const PairDistance d =
         geometryDistance(ws, *a.geometry, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], *b.geometry,
                          X_SB, center_a, center_b);
+    ws.pair_distance_reference[p] = d.distance;
+    ws.pair_travel_reference[p] = travel;
     scan.penetration = scan.penetration || d.penetrating;
     noteChainDistance(output, a.chain, self, d.distance, static_cast<int>(p), pair.body_a);
     if (self) noteChainDistance(output, b.chain, self, d.distance, static_cast<int>(p), pair.body_a);
@@ -435,7 +470,8 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
     const int n = chain.dof();
     for (int k = 0; k < s; ++k) {
       ChainVector column = ws.J_N.row(k).segment(chain.dof_offset, n).transpose();
-      ws.metric_factor[c].solveInPlace(column);
+      // A contact of another chain has a zero row here, and so a zero column: no solve needed.
+      if (!column.isZero(0.0)) ws.metric_factor[c].solveInPlace(column);
       ws.Winv_JNt.col(k).segment(chain.dof_offset, n) = column;
     }
   }
@@ -455,7 +491,7 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
     ws.eta[k] = (-config.baumgarte_beta * violation / T - JN_V[k]) / T;
     ws.lambda[k] = contact.pair >= 0 ? ws.lambda_by_pair[warmStartSlot(contact)] : 0.0;
   }
-  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda);
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda, &ws.pgs_scratch);
   std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
   for (int k = 0; k < s; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
@@ -531,7 +567,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
     ws.mu[k] = 0.0;
   }
   if (!needed) return pgs;
-  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu);
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu, &ws.pgs_scratch);
   output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
   for (const ChainModel& chain : model.chains) {
     limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + chain.dof_offset);
@@ -588,10 +624,18 @@ Workspace::Workspace(const SceneModel& model)
       X_S_obstacle_geometry(model.obstacles.size()),
       p_S_robot_center(model.robot_bodies.size()),
       body_speed_bound(model.robot_bodies.size(), 0.0),
+      body_travel(model.robot_bodies.size(), 0.0),
+      pair_distance_reference(model.pairs.size(), -std::numeric_limits<double>::infinity()),
+      pair_travel_reference(model.pairs.size(), 0.0),
       lambda_by_pair(model.pairs.size() * kManifoldSlots, 0.0),
       request_fast(true, false, 0.0, 0.0, 1e-9, fcl::GST_INDEP),
       collision_request(1, true, 1, false, true, fcl::GST_INDEP) {
   for (std::size_t o = 0; o < model.obstacles.size(); ++o) X_S_obstacle_geometry[o] = model.obstacles[o].X_LG;
+  // Placements start at the identity; no distance is remembered yet, so the first displacement is moot.
+  for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
+    X_S_robot_geometry[b].setIdentity();
+    p_S_robot_center[b] = model.robot_bodies[b].p_GoCenter_G;
+  }
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const int n = model.chains[c].dof();
     metric[c].setZero(n, n);
@@ -624,6 +668,7 @@ bool attachShape(const SceneModel& model, Workspace& workspace, const std::strin
       body.bounding_radius = 0.5 * (body.capsule.p_GoB_G - body.capsule.p_GoA_G).norm() + body.capsule.radius;
     }
     body.geometry = std::move(geometry);
+    workspace.body_travel[b] += kTravelVoid;  // its shape or place changed: void every distance remembered for it
     return true;
   }
   return false;
@@ -658,6 +703,11 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   output.q_clik.resize(N);
   output.q_predicted.resize(N);
   output.contact_count = 0;
+  output.pgs = PgsResult{};
+  output.safety_pgs = PgsResult{};
+  output.safety_pgs.converged = true;
+  output.distance_queries = 0;
+  output.manifold_queries = 0;
   for (auto& report : output.chains) report = ChainReport{};
 
   SceneVector q = input.q;
@@ -713,12 +763,15 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   }
   if (!output.pgs.converged) status = worse(status, StepStatus::kSolverNotConverged);
   output.contact_count = ws.contact_count;
+  output.distance_queries = scan.distance_queries;
+  output.manifold_queries = scan.manifold_queries;
   output.cds_time_us = microsecondsSince(cds_start);
 
   // 3. Optimal controller towards {q(X+), 0}, then symplectic Euler.
   optimalControl(model, config, dt, q, qd, output);
   if (metric_ok && ws.contact_count > 0) {
     const PgsResult safety = projectCommand(model, config, ws, dt, q, output);
+    output.safety_pgs = safety;
     if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);
   }
   for (std::size_t c = 0; c < model.chains.size(); ++c) {

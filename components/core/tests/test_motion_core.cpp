@@ -250,5 +250,63 @@ TEST(MotionCore, BimanualChainsAvoidEachOther) {
   EXPECT_LT(worst, 1e-3);
 }
 
+/// The scan skips a pair whose last exact distance, less how far its bodies moved since, is beyond its
+/// cutoff. That must never hide a contact: along a moving bimanual run (with an attached shape added and then
+/// swapped),
+/// the workspace that remembers distances finds the same contacts and distances as a fresh one.
+TEST(MotionCore, RememberedDistancesNeverHideAContact) {
+  const Fixture f = load("bimanual_ur5");
+  Workspace ws(f.model);
+  StepInput input;
+  StepOutput output;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  sceneMinimumDistance(f.model, ws, input.q, 0.0);
+  std::array<Eigen::Isometry3d, 2> start{ws.kinematics[0].X_ST, ws.kinematics[1].X_ST};
+  const Eigen::Vector3d centre(0.55, 0.0, -0.10);
+  constexpr double kRange = 0.03;
+  const int tool_link = f.model.chains[0].dof();
+  auto attachBar = [&](Workspace& workspace, int k) {
+    const double length = k >= 1250 ? 0.60 : 0.04;
+    return attachShape(f.model, workspace, "left", 0, tool_link, Eigen::Isometry3d::Identity(),
+                       std::make_shared<fcl::Boxd>(0.04, 0.04, length));
+  };
+  long compared_contacts = 0;
+  for (int k = 0; k < 1500; ++k) {
+    const double phase = 0.5 - 0.5 * std::cos(2.0 * M_PI * k / 500.0);
+    for (std::size_t c = 0; c < 2; ++c) {
+      input.targets[c].valid = true;
+      input.targets[c].X_ST = start[c];
+      input.targets[c].X_ST.translation() += phase * (centre - start[c].translation());
+    }
+    // A grasped cube from cycle 700, swapped for a long bar in the same slot at cycle 1250.
+    if (k == 700 || k == 1250) {
+      ASSERT_TRUE(attachBar(ws, k));
+    }
+    step(f.model, f.scene.config, ws, input, output);
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    if (k % 10 != 0 && (k < 1250 || k > 1270)) continue;  // and every cycle right after the swap
+    Workspace fresh(f.model);
+    if (k >= 700) {
+      ASSERT_TRUE(attachBar(fresh, k));
+    }
+    const double remembered = sceneMinimumDistance(f.model, ws, input.q, kRange);
+    const double exact = sceneMinimumDistance(f.model, fresh, input.q, kRange);
+    if (exact <= kRange) {
+      EXPECT_NEAR(remembered, exact, 1e-9) << "cycle " << k;
+    }
+    ASSERT_EQ(ws.contact_count, fresh.contact_count) << "cycle " << k;
+    for (int i = 0; i < fresh.contact_count; ++i) {
+      EXPECT_EQ(ws.contacts[static_cast<std::size_t>(i)].pair, fresh.contacts[static_cast<std::size_t>(i)].pair);
+      EXPECT_EQ(ws.contacts[static_cast<std::size_t>(i)].feature, fresh.contacts[static_cast<std::size_t>(i)].feature);
+      EXPECT_NEAR(ws.contacts[static_cast<std::size_t>(i)].distance,
+                  fresh.contacts[static_cast<std::size_t>(i)].distance, 1e-9);
+      ++compared_contacts;
+    }
+  }
+  EXPECT_GT(compared_contacts, 100);
+}
+
 }  // namespace
 }  // namespace cdik::core

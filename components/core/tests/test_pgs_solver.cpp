@@ -103,5 +103,56 @@ TEST(PgsSolver, ReportsIterationCapWhenNotConverged) {
   EXPECT_GT(result.residual, 0.0);
 }
 
+TEST(PgsSolver, ActiveSetRefinementGivesTheExactSolutionInFewSweeps) {
+  // Redundant, nearly parallel contact rows (a manifold, neighbouring links): plain PGS crawls here.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  PgsScratch scratch;
+  int plain_sweeps = 0, refined_sweeps = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const int s = 2 + trial % 9;
+    Eigen::MatrixXd A(s, 6);
+    const Eigen::VectorXd shared = Eigen::VectorXd::NullaryExpr(6, [&] { return normal(rng); });
+    for (int r = 0; r < s; ++r) {
+      for (int c = 0; c < 6; ++c) A(r, c) = shared[c] + 0.05 * normal(rng);
+    }
+    Eigen::MatrixXd G_dense = A * A.transpose();
+    G_dense.diagonal() *= 1.001;
+    Eigen::VectorXd eta_dense(s);
+    for (int i = 0; i < s; ++i) eta_dense[i] = normal(rng);
+    const DelassusMatrix G = G_dense;
+    const ContactVector eta = eta_dense;
+    ContactVector plain = ContactVector::Zero(s), refined = ContactVector::Zero(s);
+    const PgsResult plain_result = solveLcpPgs(G, eta, 100000, 1e-9, plain);
+    const PgsResult refined_result = solveLcpPgs(G, eta, 100000, 1e-9, refined, &scratch);
+    const Eigen::VectorXd expected = exactLcpSolution(G_dense, eta_dense);
+    ASSERT_TRUE(refined_result.converged) << "trial " << trial;
+    EXPECT_LE(refined_result.residual, 1e-9) << "trial " << trial;
+    EXPECT_LT((Eigen::VectorXd(refined) - expected).norm(), 1e-6 * std::max(1.0, expected.norm())) << "trial " << trial;
+    plain_sweeps += plain_result.iterations;
+    refined_sweeps += refined_result.iterations;
+  }
+  // The same solutions, in a small fraction of the sweeps.
+  EXPECT_LT(refined_sweeps * 10, plain_sweeps) << refined_sweeps << " vs " << plain_sweeps;
+}
+
+TEST(PgsSolver, ActiveSetRefinementStillReportsTheIterationCap) {
+  DelassusMatrix G(2, 2);
+  G << 1.0, 0.999, 0.999, 1.0;
+  ContactVector eta(2);
+  eta << 1.0, 1.2;
+  ContactVector lambda = ContactVector::Zero(2);
+  PgsScratch scratch;
+  // The cap is honoured with or without refinement; one sweep is not enough to settle the active set.
+  const PgsResult capped = solveLcpPgs(G, eta, 1, 1e-15, lambda, &scratch);
+  EXPECT_EQ(capped.iterations, 1);
+  EXPECT_FALSE(capped.converged);
+  lambda.setZero();
+  const PgsResult result = solveLcpPgs(G, eta, 500, 1e-12, lambda, &scratch);
+  EXPECT_TRUE(result.converged);
+  EXPECT_NEAR(lambda[0], 0.0, 1e-12);
+  EXPECT_NEAR(lambda[1], 1.2, 1e-12);
+}
+
 }  // namespace
 }  // namespace cdik::core

@@ -1,9 +1,13 @@
 // Cycle time of step() on the embedded scenes, with the operator moving along the circumnavigation
-// (ur10e_box) or a bimanual reach (bimanual_ur5). Prints Google Benchmark figures plus p50 / p99 counters.
+// (ur10e_box) or a bimanual reach (bimanual_ur5). Prints Google Benchmark figures plus p50 / p99 counters
+// of wall and CPU time, the interference-free floor, and the work per cycle.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <limits>
+#include <vector>
 
 #include "cdik/core/ik_search.hpp"
 #include "cdik/core/scene_builder.hpp"
@@ -59,20 +63,48 @@ Scenario makeBimanual() {
   return s;
 }
 
+double threadCpuMicroseconds() {
+  timespec now{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
+  return 1e6 * static_cast<double>(now.tv_sec) + 1e-3 * static_cast<double>(now.tv_nsec);
+}
+
+double percentile(std::vector<double> values, double fraction) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  return values[static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1))];
+}
+
+/// Wall time per cycle is what the targets are about, but on a shared 2-core host it carries other
+/// processes' load. So this also reports the thread's CPU time per cycle, the "floor" (per cycle of the
+/// scenario, the fastest of all passes over it: what the cycle costs without interference), and the work per
+/// cycle (contacts, exact distance queries, PGS sweeps), which no load changes.
 void runScenario(benchmark::State& state, const Scenario& s) {
   core::Workspace ws(s.model);
   core::StepInput input;
   core::StepOutput output;
   input.q = s.q0;
   input.qd = core::SceneVector::Zero(s.model.total_dof);
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   times.reserve(1 << 20);
+  cpu_times.reserve(1 << 20);
+  std::vector<double> floor(s.targets.size(), std::numeric_limits<double>::infinity());
+  double contacts = 0.0, queries = 0.0, sweeps = 0.0, safety_sweeps = 0.0, max_sweeps = 0.0;
   std::size_t k = 0;
   for (auto _ : state) {
     input.targets = s.targets[k];
+    const double cpu_start = threadCpuMicroseconds();
     const auto start = std::chrono::steady_clock::now();
     core::step(s.model, s.scene.config, ws, input, output);
-    times.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    const double wall = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    cpu_times.push_back(threadCpuMicroseconds() - cpu_start);
+    times.push_back(wall);
+    floor[k] = std::min(floor[k], wall);
+    contacts += output.contact_count;
+    queries += output.distance_queries;
+    sweeps += output.pgs.iterations;
+    safety_sweeps += output.safety_pgs.iterations;
+    max_sweeps = std::max(max_sweeps, static_cast<double>(output.pgs.iterations));
     input.q = output.q_command;
     input.qd = output.qd_command;
     benchmark::DoNotOptimize(output.q_command.data());
@@ -82,12 +114,21 @@ void runScenario(benchmark::State& state, const Scenario& s) {
       input.qd.setZero();
     }
   }
-  std::sort(times.begin(), times.end());
-  if (!times.empty()) {
-    state.counters["p50_us"] = times[times.size() / 2];
-    state.counters["p99_us"] = times[static_cast<std::size_t>(0.99 * static_cast<double>(times.size() - 1))];
-    state.counters["max_us"] = times.back();
-  }
+  if (times.empty()) return;
+  const double cycles = static_cast<double>(times.size());
+  state.counters["p50_us"] = percentile(times, 0.5);
+  state.counters["p99_us"] = percentile(times, 0.99);
+  state.counters["max_us"] = percentile(times, 1.0);
+  state.counters["cpu_p50_us"] = percentile(cpu_times, 0.5);
+  state.counters["cpu_p99_us"] = percentile(cpu_times, 0.99);
+  floor.erase(std::remove(floor.begin(), floor.end(), std::numeric_limits<double>::infinity()), floor.end());
+  state.counters["floor_p50_us"] = percentile(floor, 0.5);
+  state.counters["floor_p99_us"] = percentile(floor, 0.99);
+  state.counters["contacts"] = contacts / cycles;
+  state.counters["queries"] = queries / cycles;
+  state.counters["pgs_sweeps"] = sweeps / cycles;
+  state.counters["pgs_sweeps_max"] = max_sweeps;
+  state.counters["safety_sweeps"] = safety_sweeps / cycles;
 }
 
 void BM_StepUr10eBox(benchmark::State& state) {

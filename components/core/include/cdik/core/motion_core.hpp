@@ -74,7 +74,8 @@ struct Contact {
 
 struct ChainReport {
   /// Smallest link-obstacle distance of this chain, m: exact within the clearance + detection margin (and
-  /// within the report range of sceneMinimumDistance), a bounding-sphere lower bound beyond.
+  /// within the report range of sceneMinimumDistance), a lower bound beyond (bounding volumes, or the pair's
+  /// last exact distance minus how far its bodies moved since).
   double min_distance = 0.0;
   int closest_pair = -1;           ///< its pair, -1 for a dynamic obstacle or a lower bound
   int closest_body_a = -1;         ///< robot body of that distance, -1 if none
@@ -94,7 +95,12 @@ struct StepOutput {
   std::array<ChainReport, kMaxChains> chains;
   std::array<Eigen::Isometry3d, kMaxChains> X_ST_command;  ///< the tool at q_command
   int contact_count = 0;
-  PgsResult pgs;
+  PgsResult pgs;         ///< the CDS solve of eq. (5)
+  PgsResult safety_pgs;  ///< the command's safety projection (0 iterations when it was not needed)
+  /// Work of this cycle, to tell algorithmic cost from host noise in timings: exact narrow-phase queries
+  /// (FCL distance or collide, manifold probes included) and the manifold probes among them.
+  int distance_queries = 0;
+  int manifold_queries = 0;
   double ik_time_us = 0.0;
   double cds_time_us = 0.0;
   double total_time_us = 0.0;
@@ -115,7 +121,15 @@ class Workspace {
   std::vector<fcl::Transform3d> X_S_obstacle_geometry;
   std::vector<Eigen::Vector3d> p_S_robot_center;  ///< bounding-sphere centres per robot body
   std::vector<double> body_speed_bound;           ///< m/s, per robot body, this cycle
-  std::vector<double> lambda_by_pair;             ///< warm start of PGS, by pair and manifold slot
+  /// m, per robot body: a running bound of how far any point of the body has moved since construction (each
+  /// placement adds its displacement from the previous one; attachShape adds a jump that voids old bounds).
+  std::vector<double> body_travel;
+  /// Per pair, its last exact distance (m, -inf: none yet) and the sum of its bodies' travel then: the
+  /// distance now is at least that distance minus the travel since, which lets the scan skip the exact query
+  /// of a pair that cannot be within its cutoff. Geometry only, so valid across parameter changes.
+  std::vector<double> pair_distance_reference;
+  std::vector<double> pair_travel_reference;
+  std::vector<double> lambda_by_pair;  ///< warm start of PGS, by pair and manifold slot
   std::array<Contact, kMaxContacts> contacts;
   int contact_count = 0;
   ContactJacobian J_N;
@@ -123,7 +137,8 @@ class Workspace {
   DelassusMatrix G;
   ContactVector eta;
   ContactVector lambda;
-  ContactVector mu;  ///< multipliers of the command's safety projection
+  ContactVector mu;        ///< multipliers of the command's safety projection
+  PgsScratch pgs_scratch;  ///< the active-set refinement of both LCP solves
   std::array<ChainMatrix, kMaxChains> metric;
   std::array<Eigen::LLT<ChainMatrix>, kMaxChains> metric_factor;
   std::array<ChainJacobian, kMaxChains> J_tool;
