@@ -47,6 +47,7 @@ loop:
   sched_priority: 80   # 1..99
   cpu: -1              # pin the loop thread to this CPU, -1..1023 (-1: no pinning)
   mlockall: false      # lock all pages (fails loudly without CAP_IPC_LOCK / memlock limit)
+  dds_priority: 0      # 1..99: Fast DDS's threads (pose callbacks) SCHED_FIFO at this priority; 0: SCHED_OTHER
 
 state:
   source: internal     # internal: integrate the commands (simulation, position-controlled robots);
@@ -84,8 +85,9 @@ logging:
   level: info              # trace, debug, info, warn, error, critical, off
   timing_csv: ""           # per-cycle timing log (wake-up lateness, step, write, CPU); empty: off
 
-# Controller parameters over the scene file's values (names, units and ranges: README "Controller
-# parameters", declared in components/core/src/controller_config.cpp). For example:
+# Controller parameters over the scene file's values (names, units, ranges: the README table "Parameters",
+# generated from the one declaration in components/core/src/controller_config.cpp, which the runtime
+# parameter services use too; `cdik-param dump` prints a section that loads here). For example:
 parameters:
   clearance: 0.010         # m
   hold_timeout: 0.012      # s: no operator pose for one deadline (period + allowance) -> hold

@@ -49,7 +49,20 @@ trap - EXIT
 cat "$out_dir/operator.txt"
 cat "$out_dir/listener.txt"
 echo "  (node log: $out_dir/node.log; commands: $out_dir/commands.csv; summary: $out_dir/listener.json)"
-if [[ $listener_status -ne 0 || $node_status -ne 0 ]]; then
+# The node starts settled at the clearance (startup_settle.hpp) and keeps it from its first cycle on: the
+# summary's minimum distance must stay within 0.3 mm of ur10e_box's 10 mm clearance.
+distance_ok=0
+python3 - "$out_dir/listener.json" <<'PY' || distance_ok=$?
+import json, sys
+summary = json.load(open(sys.argv[1]))
+clearance_mm, tolerance_mm = 10.0, 0.3
+distance_mm = summary["min_distance_m"] * 1e3
+ok = distance_mm >= clearance_mm - tolerance_mm
+print(f"  minimum distance {distance_mm:.2f} mm over the run, from the first cycle (clearance {clearance_mm:.1f} mm, "
+      f"bound {clearance_mm - tolerance_mm:.1f} mm): {'ok' if ok else 'BELOW THE BOUND'}")
+sys.exit(0 if ok else 1)
+PY
+if [[ $listener_status -ne 0 || $node_status -ne 0 || $distance_ok -ne 0 ]]; then
   echo "demo: the listener exited with $listener_status, the node with $node_status" >&2
   tail -20 "$out_dir/node.log" >&2
   exit 1

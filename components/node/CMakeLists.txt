@@ -16,6 +16,7 @@ add_library(cdik_node_lib STATIC
   src/obstacle_seam.cpp
   src/pose_validation.cpp
   src/realtime_setup.cpp
+  src/startup_settle.cpp
   src/startup_state.cpp
   src/status_publisher.cpp)
 cdik_strict_warnings(cdik_node_lib)
@@ -28,9 +29,19 @@ target_compile_definitions(cdik_node_lib PRIVATE
   CDIK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/qos/cdik_qos.xml"
   CDIK_INSTALL_QOS_FILE="${CMAKE_INSTALL_FULL_DATADIR}/cdik/qos/cdik_qos.xml")
 
+# OctoMap ingestion behind the obstacle seam (the node library itself does not depend on components/obstacles).
+add_library(cdik_node_obstacles STATIC src/octomap_pipeline.cpp)
+cdik_strict_warnings(cdik_node_obstacles)
+target_link_libraries(cdik_node_obstacles PUBLIC cdik_node_lib cdik_obstacles PRIVATE spdlog::spdlog)
+
+# Runtime parameters on the node's participant (components/parameters); the node library stays independent.
+add_library(cdik_node_parameters STATIC src/node_parameters.cpp)
+cdik_strict_warnings(cdik_node_parameters)
+target_link_libraries(cdik_node_parameters PUBLIC cdik_node_lib cdik_controller_parameters PRIVATE spdlog::spdlog)
+
 add_executable(cdik_node apps/cdik_node.cpp)
 cdik_strict_warnings(cdik_node)
-target_link_libraries(cdik_node PRIVATE cdik_node_lib CLI11::CLI11)
+target_link_libraries(cdik_node PRIVATE cdik_node_lib cdik_node_obstacles cdik_node_parameters CLI11::CLI11)
 
 # The operator, the listener and the benchmark share the argument and DDS plumbing of apps/app_support.
 add_library(cdik_node_app_support STATIC apps/app_support.cpp)

@@ -242,6 +242,10 @@ TEST(RoundTrip, CdikStatus) {
   status.publish_time_us(88.0);
   status.step_status("ok");
   status.hold_reason("no operator pose for 12 ms");
+  status.parameter_change(3);
+  status.parameter_received_cycle(1'000'001ULL);
+  status.parameter_adopted_cycle(1'000'002ULL);
+  status.parameter_adoption_delay_us(5210.5);
 
   const auto decoded = RoundTrip<cdik_msgs::msg::dds_::Status_PubSubType>(status);
   EXPECT_EQ(decoded.state(), 2);
@@ -255,16 +259,20 @@ TEST(RoundTrip, CdikStatus) {
   EXPECT_FALSE(decoded.chains()[1].target_valid());
   EXPECT_EQ(decoded.rejected_input_count(), 9u);
   EXPECT_EQ(decoded.hold_reason(), "no operator pose for 12 ms");
+  EXPECT_EQ(decoded.parameter_change(), 3u);
+  EXPECT_EQ(decoded.parameter_received_cycle(), 1'000'001ULL);
+  EXPECT_EQ(decoded.parameter_adopted_cycle(), 1'000'002ULL);
+  EXPECT_DOUBLE_EQ(decoded.parameter_adoption_delay_us(), 5210.5);
   EXPECT_TRUE(decoded == status);
 }
 
 // The equality the tests above rely on must see a difference in the last field of the largest type.
 TEST(RoundTrip, GeneratedEqualityNoticesTheLastField) {
   cdik_msgs::msg::dds_::Status_ status;
-  status.hold_reason("a");
+  status.parameter_adoption_delay_us(1.0);
   cdik_msgs::msg::dds_::Status_ other = status;
   EXPECT_TRUE(other == status);
-  other.hold_reason("b");
+  other.parameter_adoption_delay_us(2.0);
   EXPECT_FALSE(other == status);
 }
 

@@ -308,8 +308,11 @@ int main(int argc, char** argv) {
                  "operator path: free (a 5 cm circle in free space: few or no active constraints) or "
                  "circumnavigation (the paper's box path: the tool on the box surface, constraints active)")
       ->check(CLI::IsMember({"free", "circumnavigation"}));
-  app.add_flag("--node-realtime", node_realtime, "run the node's loop SCHED_FIFO 80 with mlockall");
+  app.add_flag("--node-realtime", node_realtime,
+               "run the node's loop SCHED_FIFO 80 and its DDS threads SCHED_FIFO 70, with mlockall");
   app.add_option("--node-timing-csv", node_timing_csv, "the node's per-cycle timing log (logging.timing_csv)");
+  std::string node_yaml;
+  app.add_option("--node-yaml", node_yaml, "more node config YAML (top-level sections, e.g. 'status: {rate: 5}')");
   app.add_flag("--check", check, "exit 1 when the acceptance bound (floor + 150 us at p50 and p99) is not met");
   CLI11_PARSE(app, argc, argv);
 
@@ -327,10 +330,11 @@ int main(int argc, char** argv) {
       yaml << "scene: ur10e_box\n"
            << "dds: {domain_id: " << dds.domain_id << ", participant_profile: " << dds.participant_profile
            << ", qos_file: " << qos_file << "}\n"
-           << "loop: {trigger: pose" << (node_realtime ? ", sched_fifo: true, sched_priority: 80, mlockall: true" : "")
-           << "}\n"
+           << "loop: {trigger: pose"
+           << (node_realtime ? ", sched_fifo: true, sched_priority: 80, dds_priority: 70, mlockall: true" : "") << "}\n"
            << "command: {stamp: target}\n"
-           << "logging: {level: warn, timing_csv: '" << node_timing_csv << "'}\n";
+           << "logging: {level: warn, timing_csv: '" << node_timing_csv << "'}\n"
+           << node_yaml << "\n";
       const std::string text = yaml.str();
       if (write(config_fd, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
         throw std::runtime_error("cannot write the temporary config file");

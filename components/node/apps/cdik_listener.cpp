@@ -3,7 +3,8 @@
 // gaps, deadline misses (Fast DDS's requested-deadline-missed count and its own gap count), the final
 // command's velocities, and from the status: states seen, cycles, overruns, the node's deadline misses, the
 // minimum distance, the tracking error and every rejection reason seen. Prints a summary; --csv writes one
-// row per command, --summary-json a machine-readable summary (the tests read it).
+// row per command, --summary-json a machine-readable summary (the tests read it), --status-jsonl one JSON
+// line per status as it arrives.
 //
 // Measures from the first command for --duration s (0: until the node reports STOPPED or its command writer
 // leaves), waiting up to --wait-first s for that first command.
@@ -16,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <set>
 
@@ -107,10 +109,65 @@ class StatusListener final : public fdds::DataReaderListener {
         }
       }
       if (sample.cycle_count() > 0) cycle_time_us.push_back(sample.cycle_time_us());
+      noteMap(sample);
+      if (status_lines != nullptr) writeLine(sample);
       last = sample;
     }
   }
 
+  /// One JSON object per status, flushed at once (tests follow the file while the node runs).
+  void writeLine(const cdik_msgs::msg::dds_::Status_& sample) {
+    apps::JsonObject line;
+    line.number("t_s", node::nsToSeconds(node::monotonicNs()));
+    line.integer("cycle", static_cast<long long>(sample.cycle_count()));
+    line.text("state", stateName(sample.state()));
+    double distance = INFINITY;
+    std::string pair;
+    for (const auto& chain : sample.chains()) {
+      if (chain.min_distance() < distance) {
+        distance = chain.min_distance();
+        pair = chain.closest_pair();
+      }
+    }
+    line.number("min_distance_m", std::isfinite(distance) ? distance : -1.0);
+    line.text("closest_pair", pair);
+    line.integer("parameter_change", static_cast<long long>(sample.parameter_change()));
+    line.integer("parameter_received_cycle", static_cast<long long>(sample.parameter_received_cycle()));
+    line.integer("parameter_adopted_cycle", static_cast<long long>(sample.parameter_adopted_cycle()));
+    line.number("parameter_adoption_delay_us", sample.parameter_adoption_delay_us());
+    line.integer("rejected_input_count", static_cast<long long>(sample.rejected_input_count()));
+    line.text("last_rejected_input", sample.last_rejected_input());
+    line.text("last_rejection_reason", sample.last_rejection_reason());
+    std::fprintf(status_lines, "%s\n", line.str().c_str());
+    std::fflush(status_lines);
+  }
+
+  /// The obstacle map as the status shows it: versions in use, staleness, distances to map voxels.
+  void noteMap(const cdik_msgs::msg::dds_::Status_& sample) {
+    if (sample.cycle_count() == 0) return;
+    if (sample.map_version() > map_version_max) {
+      map_version_max = sample.map_version();
+      if (sample.map_write_to_use_ms() >= 0.0) map_write_to_use_ms.push_back(sample.map_write_to_use_ms());
+    }
+    map_stale_seen = map_stale_seen || sample.map_stale();
+    if (!sample.hold_reason().empty()) hold_reasons.insert(sample.hold_reason());
+    for (const auto& chain : sample.chains()) {
+      const std::string& pair = chain.closest_pair();
+      const std::string suffix = " - octomap";
+      if (pair.size() > suffix.size() && pair.compare(pair.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        map_min_distance = std::min(map_min_distance, chain.min_distance());
+        ++map_nearest_count;
+      }
+    }
+  }
+  std::uint64_t map_version_max = 0;
+  bool map_stale_seen = false;
+  std::vector<double> map_write_to_use_ms;  ///< per new map version seen (the status may skip versions)
+  std::set<std::string> hold_reasons;
+  double map_min_distance = INFINITY;  ///< smallest distance whose closest pair is a map voxel
+  std::size_t map_nearest_count = 0;   ///< statuses whose nearest obstacle was a map voxel
+
+  std::FILE* status_lines = nullptr;  ///< --status-jsonl
   std::mutex mutex;
   std::size_t count = 0;
   std::vector<std::string> states;
@@ -147,12 +204,22 @@ int main(int argc, char** argv) {
   app.add_option("--max-run", max_run, "s at most, whatever happens");
   app.add_option("--csv", csv_path, "one row per command: receive time, stamp, positions, velocities");
   app.add_option("--summary-json", json_path, "machine-readable summary");
+  std::string status_lines_path;
+  app.add_option("--status-jsonl", status_lines_path,
+                 "one JSON line per status as it arrives (cycle, state, minimum distance, parameter adoption, "
+                 "last rejection)");
   CLI11_PARSE(app, argc, argv);
   apps::installStopSignals();
 
   try {
     CommandListener commands;  // listeners outlive the participant (declared first, destroyed last)
     StatusListener status;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> status_lines(nullptr, &std::fclose);
+    if (!status_lines_path.empty()) {
+      status_lines.reset(std::fopen(status_lines_path.c_str(), "w"));
+      if (!status_lines) throw std::runtime_error("cannot write " + status_lines_path);
+      status.status_lines = status_lines.get();
+    }
     apps::AppParticipant participant(dds, "cdik_listener");
     fdds::TypeSupport joint_type(new sensor_msgs::msg::dds_::JointState_PubSubType());
     fdds::TypeSupport status_type(new cdik_msgs::msg::dds_::Status_PubSubType());
@@ -236,6 +303,7 @@ int main(int argc, char** argv) {
       for (const std::string& name : names) csv << ",qd_" << name;
       csv << "\n";
       csv.precision(9);
+      csv << std::fixed;  // stamps are ~1.7e9 s: 9 decimals, not 9 digits (the soak matches them to the node's log)
       for (const CommandRecord& record : records) {
         csv << node::nsToSeconds(record.received_ns - records.front().received_ns) << ","
             << node::nsToSeconds(record.stamp_ns);
@@ -323,6 +391,16 @@ int main(int argc, char** argv) {
       json.integer("tracking_samples", static_cast<long long>(position_errors.size()));
       json.number("wakeup_jitter_p99_us", status.last.wakeup_jitter_p99_us());
       json.number("cycle_time_p50_us", cycle_p50);
+      json.integer("map_version_max", static_cast<long long>(status.map_version_max));
+      json.integer("map_version_last", static_cast<long long>(status.last.map_version()));
+      json.boolean("map_stale_seen", status.map_stale_seen);
+      json.boolean("map_stale_last", status.last.map_stale());
+      json.number("map_min_distance_m", std::isfinite(status.map_min_distance) ? status.map_min_distance : -1.0);
+      json.integer("map_nearest_statuses", static_cast<long long>(status.map_nearest_count));
+      std::vector<double> map_latency = status.map_write_to_use_ms;
+      json.number("map_write_to_use_p50_ms", apps::percentile(map_latency, 0.5));
+      json.number("map_write_to_use_max_ms", map_latency.empty() ? -1.0 : map_latency.back());
+      json.texts("hold_reasons", std::vector<std::string>(status.hold_reasons.begin(), status.hold_reasons.end()));
       json.save(json_path);
     }
   } catch (const std::exception& error) {

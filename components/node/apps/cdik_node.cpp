@@ -9,12 +9,15 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 
 #include "cdik/node/logging.hpp"
 #include "cdik/node/node.hpp"
 #include "cdik/node/node_config.hpp"
+#include "cdik/node/node_parameters.hpp"
+#include "cdik/node/octomap_pipeline.hpp"
 
 namespace {
 
@@ -48,7 +51,13 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "overrides logging.level")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_flag("--check-config", check_only, "validate the config (and the scene) and exit");
+  double await_event_reader_s = 0.0;
+  app.add_option("--await-parameter-event-reader", await_event_reader_s,
+                 "wait up to this many s for a /parameter_events reader before the start-up parameter event")
+      ->check(CLI::Range(0.0, 60.0));
   CLI11_PARSE(app, argc, argv);
+  cdik::node::NodeParametersOptions parameter_options;
+  parameter_options.await_event_reader = std::chrono::milliseconds(static_cast<long>(await_event_reader_s * 1e3));
 
   cdik::node::NodeConfig config;
   try {
@@ -68,19 +77,26 @@ int main(int argc, char** argv) {
   try {
     cdik::node::NodeOptions options;
     options.config = config;
-    // Obstacle ingestion plugs in here when components/obstacles lands:
-    //   options.obstacle_pipeline = cdik::obstacles::makeNodePipeline;  (an ObstaclePipelineFactory)
+    // OctoMaps (the scene's static ones and /octomap_binary, /octomap_full) through components/obstacles.
+    options.obstacle_pipeline = cdik::node::octomapPipelineFactory();
     cdik::node::CdikNode node(std::move(options));
     if (check_only) {
       spdlog::info("configuration ok");
-    } else if (node.start(g_stop_requested)) {
-      spdlog::info("running; SIGINT or SIGTERM stops");
-      while (!g_stop_requested.load()) {
-        if (sem_wait(&g_stop_semaphore) != 0 && errno != EINTR) break;
-      }
-      spdlog::info("stop requested");
     } else {
-      spdlog::info("stop requested during start-up");
+      // Runtime parameters (ROS 2 services, parameter topic, /parameter_events, ros_discovery_info) on the
+      // node's participant: served from before start-up, which may wait for the first poses, and gone before
+      // node.stop() deletes the participant.
+      cdik::node::NodeParameters parameters(node, parameter_options);
+      parameters.start();
+      if (node.start(g_stop_requested)) {
+        spdlog::info("running; SIGINT or SIGTERM stops");
+        while (!g_stop_requested.load()) {
+          if (sem_wait(&g_stop_semaphore) != 0 && errno != EINTR) break;
+        }
+        spdlog::info("stop requested");
+      } else {
+        spdlog::info("stop requested during start-up");
+      }
     }
     node.stop();
   } catch (const cdik::node::NodeConfigError& error) {

@@ -161,10 +161,17 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
   const std::int64_t cpu_start = threadCpuNs();
   const std::uint64_t cycle = cycle_.load(std::memory_order_relaxed) + 1;
 
-  if (config_mailbox_.adopt(config_)) {
+  ConfigChangeStamp change;
+  if (config_mailbox_.adopt(config_, cycle, change)) {
+    snapshot_.config_change = change;
+    snapshot_.config_adopted_cycle = cycle;
+    snapshot_.config_adoption_delay_us = nsToMicros(monotonicNs() - change.received_ns);
     LoopEvent event;
     event.kind = LoopEvent::Kind::kConfigAdopted;
     event.cycle = cycle;
+    event.change = change.change;
+    event.received_cycle = change.received_cycle;
+    event.delay_us = snapshot_.config_adoption_delay_us;
     events_.push(event);
   }
   const std::int64_t hold_timeout_ns = secondsToNs(config_.hold_timeout);
@@ -214,6 +221,30 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
   input_.dynamic_obstacles = obstacles.source;
   const double map_age_s = obstacles.map_age_s;
   const bool map_hold = obstacles.hold || (obstacles.stale && settings_.on_stale == StaleMapPolicy::kHold);
+  if (obstacles.version != map_version_) {
+    // The first cycle using this map: how long it took from its write (the publisher's header.stamp, the same
+    // host's realtime clock) and from its receipt to being in use.
+    map_version_ = obstacles.version;
+    map_write_to_use_ms_ =
+        obstacles.stamp_ns > 0 ? static_cast<double>(realtimeNs() - obstacles.stamp_ns) * 1e-6 : -1.0;
+    LoopEvent event;
+    event.kind = LoopEvent::Kind::kMapInUse;
+    event.cycle = cycle;
+    event.map_version = map_version_;
+    event.map_write_to_use_ms = map_write_to_use_ms_;
+    event.map_receive_to_use_ms = map_age_s * 1e3;
+    events_.push(event);
+  }
+  if (obstacles.stale != map_stale_) {
+    map_stale_ = obstacles.stale;
+    LoopEvent event;
+    event.kind = map_stale_ ? LoopEvent::Kind::kMapStale : LoopEvent::Kind::kMapFresh;
+    event.cycle = cycle;
+    event.map_version = map_version_;
+    event.map_age_s = map_age_s;
+    event.to = map_hold ? 1 : 0;  // what the loop does about it
+    events_.push(event);
+  }
 
   HoldReason hold_reason = HoldReason::kNone;
   if (state_stale) {
@@ -312,6 +343,9 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
     }
   }
   snapshot.map_age_s = map_age_s;
+  snapshot.map_version = map_version_;
+  snapshot.map_stale = map_stale_;
+  snapshot.map_write_to_use_ms = map_write_to_use_ms_;
   snapshot.hold_timeout_s = config_.hold_timeout;
   snapshot.time_realtime_ns = realtimeNs();
   snapshots_.publish(snapshot);
@@ -319,6 +353,7 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
   TimingRecord record;
   record.cycle = cycle;
   record.wake_ns = now_ns;
+  record.command_stamp_ns = stamp;
   record.lateness_us = lateness_us;
   record.step_us = snapshot.step_time_us;
   record.publish_us = snapshot.publish_time_us;

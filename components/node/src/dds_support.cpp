@@ -162,6 +162,9 @@ double toSeconds(const eprosima::fastrtps::Duration_t& duration) {
 
 fdds::DomainParticipant* createParticipant(int domain_id, const std::string& profile, const std::string& name) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // Also the profiles of $FASTRTPS_DEFAULT_PROFILES_FILE (deployment files such as deploy/fastdds-unicast-peers.xml):
+  // Fast DDS itself loads that file only in the first create_participant, after the profile lookup below.
+  factory->load_profiles();
   fdds::DomainParticipantQos qos;
   const ReturnCode_t found = factory->get_participant_qos_from_profile(profile, qos);
   if (found != ReturnCode_t::RETCODE_OK) {

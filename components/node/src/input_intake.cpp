@@ -1,5 +1,7 @@
 #include "cdik/node/input_intake.hpp"
 
+#include <pthread.h>
+
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -175,7 +177,10 @@ MapIntake::~MapIntake() {
 
 void MapIntake::start() {
   if (readers_.empty() || thread_.joinable()) return;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "cdik-map-intake");
+    run();
+  });
 }
 
 void MapIntake::stop() {

@@ -1,8 +1,12 @@
 #include "cdik/node/node.hpp"
 
+#include <pthread.h>
+
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <set>
 #include <thread>
@@ -17,6 +21,7 @@
 #include "cdik/node/input_rejections.hpp"
 #include "cdik/node/joint_naming.hpp"
 #include "cdik/node/realtime_setup.hpp"
+#include "cdik/node/startup_settle.hpp"
 #include "cdik/node/startup_state.hpp"
 #include "cdik/node/status_publisher.hpp"
 #include "cdik_msgs/msg/StatusPubSubTypes.h"
@@ -62,6 +67,30 @@ const fdds::StatusMask kMapReaderMask = fdds::StatusMask::subscription_matched()
 const fdds::StatusMask kWriterMask = fdds::StatusMask::publication_matched()
                                      << fdds::StatusMask::offered_deadline_missed()
                                      << fdds::StatusMask::offered_incompatible_qos();
+
+/// The internal state starts at the constrained equilibrium of the operator's first poses (startup_settle.hpp),
+/// against the scene and the maps the pipeline holds now (the static ones, and a dynamic one if one came).
+void settleStartFor(const core::SceneModel& model, const core::ControllerConfig& controller,
+                    const std::vector<std::unique_ptr<PoseIntake>>& pose_intakes, ObstacleProvider& obstacles,
+                    StartState& start) {
+  std::array<core::ChainTarget, core::kMaxChains> targets{};
+  for (std::size_t c = 0; c < pose_intakes.size() && c < targets.size(); ++c) {
+    targets[c].valid = pose_intakes[c]->latestForStartup(targets[c].X_ST);
+  }
+  // The loop is not running yet: this thread is the provider's only consumer until it starts.
+  const ObstacleView view = obstacles.acquire(monotonicNs(), 0.0);
+  const std::int64_t t0 = monotonicNs();
+  const SettleResult settled = settleStartState(model, controller, start.q, targets, view.source);
+  start.q = settled.q;
+  start.min_distance = std::min(settled.min_distance, settled.min_self_distance);
+  const auto log = settled.settled ? spdlog::level::info : spdlog::level::warn;
+  spdlog::log(log,
+              "start state {} in {} offline cycles ({:.1f} ms): minimum distance {:.2f} mm (clearance {:.1f} mm), "
+              "self {:.2f} mm, speed {:.1e} rad/s",
+              settled.settled ? "settled" : "NOT settled", settled.cycles, nsToSeconds(monotonicNs() - t0) * 1e3,
+              settled.min_distance * 1e3, controller.clearance * 1e3, settled.min_self_distance * 1e3,
+              settled.max_speed);
+}
 
 core::ControllerConfig applyParameterOverrides(const NodeConfig& config, core::ControllerConfig controller) {
   for (const auto& [name, value] : config.parameters) {
@@ -268,6 +297,7 @@ CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
   n.obstacles = options.obstacle_pipeline ? options.obstacle_pipeline(context) : makeUnbuiltObstaclePipeline(context);
   if (!n.obstacles) throw std::runtime_error("the obstacle pipeline factory returned nothing");
   try {
+    const ScopedDdsThreadPolicy dds_threads(n.config.loop);  // Fast DDS's threads inherit it (loop.dds_priority)
     n.createEntities();
   } catch (...) {
     n.teardown();
@@ -303,12 +333,15 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   for (const auto& intake : n.pose_intakes) startup.poses.push_back(intake.get());
   startup.stop = &stop_requested;
   startup.on_phase = [&n](const std::string& phase) { n.status->setStartupPhase(phase); };
-  const StartState start = chooseStartState(startup);
+  StartState start = chooseStartState(startup);
   if (stop_requested.load()) return false;
   spdlog::info("start state from {}: minimum distance {:.1f} mm", start.origin, start.min_distance * 1e3);
   if (start.min_distance < 0.0) {
     spdlog::warn("the start state overlaps an obstacle or itself by {:.1f} mm: the motion core pushes it out",
                  -start.min_distance * 1e3);
+  }
+  if (n.config.state.source == StateSource::kInternal) {
+    settleStartFor(n.model, n.mailbox->accepted(), n.pose_intakes, *n.obstacles, start);
   }
 
   ControlLoop::Settings settings;
@@ -326,6 +359,7 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   n.loop_thread = std::thread([&n] {
     while (n.loop_go.load(std::memory_order_acquire) == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
     if (n.loop_go.load() < 0) return;
+    pthread_setname_np(pthread_self(), "cdik-loop");  // per-thread CPU in /proc, ps -L, top -H
     prefaultStack(64 * 1024);
     n.loop->run(n.loop_stop);
   });

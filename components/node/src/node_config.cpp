@@ -244,13 +244,15 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   }
   config.qos.deadline_allowance = qos.number("deadline_allowance", config.qos.deadline_allowance, 0.0, 0.1, true, "s");
 
-  const Section loop = root.child("loop", {"trigger", "sched_fifo", "sched_priority", "cpu", "mlockall"});
+  const Section loop =
+      root.child("loop", {"trigger", "sched_fifo", "sched_priority", "cpu", "mlockall", "dds_priority"});
   config.loop.trigger = loop.choice<LoopTrigger>("trigger", config.loop.trigger,
                                                  {{"timer", LoopTrigger::kTimer}, {"pose", LoopTrigger::kPose}});
   config.loop.sched_fifo = loop.boolean("sched_fifo", config.loop.sched_fifo);
   config.loop.sched_priority = loop.integer("sched_priority", config.loop.sched_priority, 1, 99);
   config.loop.cpu = loop.integer("cpu", config.loop.cpu, -1, 1023);
   config.loop.mlockall = loop.boolean("mlockall", config.loop.mlockall);
+  config.loop.dds_priority = loop.integer("dds_priority", config.loop.dds_priority, 0, 99);
 
   const Section state = root.child("state", {"source", "timeout"});
   config.state.source =

@@ -43,6 +43,24 @@ void applyLoopThreadPolicy(std::thread& thread, const NodeConfig::Loop& loop) {
   }
 }
 
+ScopedDdsThreadPolicy::ScopedDdsThreadPolicy(const NodeConfig::Loop& loop) {
+  if (loop.dds_priority <= 0) return;
+  pthread_getschedparam(pthread_self(), &old_policy_, &old_parameters_);
+  sched_param parameters{};
+  parameters.sched_priority = loop.dds_priority;
+  const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters);
+  if (error != 0) {
+    throw std::runtime_error("loop.dds_priority: cannot create Fast DDS's threads SCHED_FIFO at priority " +
+                             std::to_string(loop.dds_priority) + ": " + std::strerror(error) +
+                             " (needs CAP_SYS_NICE or an 'rtprio' limit; or set loop.dds_priority: 0)");
+  }
+  changed_ = true;
+}
+
+ScopedDdsThreadPolicy::~ScopedDdsThreadPolicy() {
+  if (changed_) pthread_setschedparam(pthread_self(), old_policy_, &old_parameters_);
+}
+
 void prefaultStack(std::size_t bytes) noexcept {
   constexpr std::size_t kMax = 256 * 1024;
   unsigned char buffer[kMax];

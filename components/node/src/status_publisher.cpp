@@ -1,5 +1,7 @@
 #include "cdik/node/status_publisher.hpp"
 
+#include <pthread.h>
+
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -38,7 +40,7 @@ StatusPublisher::StatusPublisher(eprosima::fastdds::dds::DataWriter* writer, con
   if (!timing_csv_path_.empty()) {
     timing_csv_.open(timing_csv_path_);
     if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
-    timing_csv_ << "cycle,wake_s,lateness_us,step_us,publish_us,cycle_us,cpu_us,trigger,state,step_status\n";
+    timing_csv_ << "cycle,wake_s,lateness_us,step_us,publish_us,cycle_us,cpu_us,trigger,state,step_status,stamp_s\n";
   }
   status_.chains().resize(model_.chains.size());
   for (std::size_t c = 0; c < model_.chains.size(); ++c) status_.chains()[c].chain(model_.chains[c].name);
@@ -54,7 +56,10 @@ StatusPublisher::~StatusPublisher() {
 }
 
 void StatusPublisher::start() {
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "cdik-status");
+    run();
+  });
 }
 
 void StatusPublisher::setStartupPhase(const std::string& phase) {
@@ -158,6 +163,9 @@ void StatusPublisher::publishOnce() {
     status_.cycle_count(snapshot.cycle);
     status_.overrun_count(snapshot.overruns);
     status_.map_age_s(snapshot.map_age_s);
+    status_.map_version(snapshot.map_version);
+    status_.map_stale(snapshot.map_stale);
+    status_.map_write_to_use_ms(snapshot.map_write_to_use_ms);
     status_.step_status(core::toString(snapshot.step_status));
     std::string hold = toString(snapshot.hold_reason);
     if (snapshot.hold_reason == HoldReason::kPoseTimeout) {
@@ -166,6 +174,10 @@ void StatusPublisher::publishOnce() {
       hold += text;
     }
     status_.hold_reason(hold);
+    status_.parameter_change(snapshot.config_change.change);
+    status_.parameter_received_cycle(snapshot.config_change.received_cycle);
+    status_.parameter_adopted_cycle(snapshot.config_adopted_cycle);
+    status_.parameter_adoption_delay_us(snapshot.config_adoption_delay_us);
     status_.wakeup_jitter_p99_us(loop->wakeupLateness().percentile(0.99));
     status_.wakeup_jitter_max_us(loop->wakeupLateness().max());
   }
@@ -228,7 +240,25 @@ void StatusPublisher::drainEvents() {
         break;
       }
       case LoopEvent::Kind::kConfigAdopted:
-        spdlog::info("cycle {}: new controller parameters in use", event.cycle);
+        // The figure behind "a change takes effect within 2 cycles of its receipt".
+        spdlog::info(
+            "cycle {}: new controller parameters in use (change {}, received during cycle {}: adopted {} cycle(s), "
+            "{:.0f} us after its receipt)",
+            event.cycle, event.change, event.received_cycle, event.cycle - event.received_cycle, event.delay_us);
+        break;
+      case LoopEvent::Kind::kMapInUse:
+        // One line per map (10 Hz at most from a perception stack): the soak benchmark reads these.
+        spdlog::info(
+            "cycle {}: obstacle map {} in use, {:.1f} ms after its write (header.stamp), {:.1f} ms after "
+            "its receipt",
+            event.cycle, event.map_version, event.map_write_to_use_ms, event.map_receive_to_use_ms);
+        break;
+      case LoopEvent::Kind::kMapStale:
+        spdlog::warn("cycle {}: obstacle map {} is stale ({:.2f} s old > obstacle_timeout): {}", event.cycle,
+                     event.map_version, event.map_age_s, event.to != 0 ? "holding" : "still avoiding it");
+        break;
+      case LoopEvent::Kind::kMapFresh:
+        spdlog::info("cycle {}: obstacle map {} is fresh again", event.cycle, event.map_version);
         break;
     }
   }
@@ -241,11 +271,12 @@ void StatusPublisher::drainTiming() {
   while (loop->timing().pop(record)) {
     if (!timing_csv_.is_open()) continue;
     char line[256];
-    std::snprintf(line, sizeof(line), "%llu,%.6f,%.1f,%.1f,%.1f,%.1f,%.1f,%s,%s,%s\n",
+    std::snprintf(line, sizeof(line), "%llu,%.6f,%.1f,%.1f,%.1f,%.1f,%.1f,%s,%s,%s,%.9f\n",
                   static_cast<unsigned long long>(record.cycle), nsToSeconds(record.wake_ns), record.lateness_us,
                   record.step_us, record.publish_us, record.cycle_us, record.cpu_us, triggerName(record.trigger),
                   toString(static_cast<NodeState>(record.state)),
-                  core::toString(static_cast<core::StepStatus>(record.step_status)));
+                  core::toString(static_cast<core::StepStatus>(record.step_status)),
+                  nsToSeconds(record.command_stamp_ns));
     timing_csv_ << line;
   }
   if (timing_csv_.is_open()) timing_csv_.flush();

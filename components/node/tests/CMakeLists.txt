@@ -9,17 +9,25 @@ cdik_add_gtest(cdik_node_tests
   LABELS node)
 
 # Its own executable: it interposes malloc for the whole process.
-cdik_add_gtest(cdik_node_allocation_tests SOURCES test_control_loop_allocation.cpp LIBS cdik_node_lib cdik_tools)
+cdik_add_gtest(cdik_node_allocation_tests SOURCES test_control_loop_allocation.cpp
+  LIBS cdik_node_lib cdik_node_obstacles cdik_tools)
+target_include_directories(cdik_node_allocation_tests PRIVATE "${PROJECT_SOURCE_DIR}/components/obstacles/tests")
+
+# OctoMap ingestion behind the obstacle seam (OctomapPipeline) and the start-up settle, without DDS.
+cdik_add_gtest(cdik_node_obstacle_tests SOURCES test_octomap_pipeline.cpp
+  LIBS cdik_node_lib cdik_node_obstacles cdik_tools
+  LABELS node)
+target_include_directories(cdik_node_obstacle_tests PRIVATE "${PROJECT_SOURCE_DIR}/components/obstacles/tests")
 
 # The QoS XML against Fast DDS 2.9.1's schema (skipped when ../shared is absent).
 add_test(NAME cdik_node_qos_xsd
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_qos_xsd.sh" "${CDIK_SHARED_DIR}" "${PROJECT_SOURCE_DIR}/qos")
 set_tests_properties(cdik_node_qos_xsd PROPERTIES SKIP_RETURN_CODE 77 LABELS "unit")
 
-# Test helper for the obstacle seam.
+# Test and benchmark helper: publishes real (or spoiled) OctoMaps.
 add_executable(cdik_node_test_map_publisher map_publisher.cpp ../apps/app_support.cpp)
 cdik_strict_warnings(cdik_node_test_map_publisher)
-target_link_libraries(cdik_node_test_map_publisher PRIVATE cdik_node_lib CLI11::CLI11)
+target_link_libraries(cdik_node_test_map_publisher PRIVATE cdik_node_lib octomap octomath CLI11::CLI11)
 
 set(cdik_node_process_cases
   test_commands_at_125_hz
@@ -30,7 +38,9 @@ set(cdik_node_process_cases
   test_stop_during_start_up
   test_config_validation_errors
   test_bimanual_joint_names_are_unique
-  test_maps_refused_until_obstacle_ingestion_lands)
+  test_octomap_blocking_the_path_changes_the_commands
+  test_bad_maps_are_rejected_and_the_previous_map_stays
+  test_stale_map_holds_or_keeps_as_configured)
 foreach(case IN LISTS cdik_node_process_cases)
   add_test(NAME cdik_node_process.${case}
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"
@@ -40,4 +50,24 @@ foreach(case IN LISTS cdik_node_process_cases)
     TIMEOUT 90
     LABELS "integration"
     ENVIRONMENT "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_MAP_PUBLISHER_EXE=$<TARGET_FILE:cdik_node_test_map_publisher>;CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
+
+# The node's runtime parameters (test_node_parameters.py): the real node against cdik-param, the concurrent
+# test clients of components/parameters and a Cyclone DDS peer (cyclone_peer.py); DDS domains 130..159.
+set(cdik_node_parameters_cases
+  test_clearance_change_settles_within_the_horizon
+  test_every_rejection_keeps_the_old_value_and_reaches_the_status
+  test_concurrent_clients_get_their_own_replies
+  test_parameter_events_and_the_parameter_topic
+  test_cdik_param_commands_against_the_node
+  test_node_is_cdik_in_ros_discovery_info)
+foreach(case IN LISTS cdik_node_parameters_cases)
+  add_test(NAME cdik_node_parameters.${case}
+    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"
+            "${CMAKE_CURRENT_SOURCE_DIR}/test_node_parameters.py" "${case}")
+  set_tests_properties(cdik_node_parameters.${case} PROPERTIES
+    SKIP_RETURN_CODE 77
+    TIMEOUT 180
+    LABELS "integration;parameters"
+    ENVIRONMENT "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_PARAM_EXE=$<TARGET_FILE:cdik-param>;CDIK_PARAM_TEST_CLIENT_EXE=$<TARGET_FILE:cdik_param_test_client>;CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()

@@ -1,6 +1,7 @@
 // The runtime-parameter seam (ConfigMailbox), joint naming, and the DDS helpers that need no participant.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
 
 #include "cdik/core/scene_builder.hpp"
@@ -24,6 +25,74 @@ TEST(ConfigMailbox, AcceptedConfigIsAdoptedOnceAtTheNextCycle) {
   EXPECT_TRUE(mailbox.adopt(in_loop));
   EXPECT_DOUBLE_EQ(in_loop.clearance, 0.02);
   EXPECT_FALSE(mailbox.adopt(in_loop));
+}
+
+TEST(ConfigMailbox, StampsEachChangeWithItsReceiptAndTheCycleUnderWay) {
+  ConfigMailbox mailbox(core::ControllerConfig{});
+  core::ControllerConfig in_loop;
+  ConfigChangeStamp stamp;
+  EXPECT_FALSE(mailbox.adopt(in_loop, 7, stamp));  // the loop announces cycle 7; nothing new yet
+  core::ControllerConfig next;
+  next.clearance = 0.03;
+  ASSERT_EQ(mailbox.request(next), "");
+  EXPECT_EQ(mailbox.acceptedStamp().change, 1u);
+  EXPECT_EQ(mailbox.acceptedStamp().received_cycle, 7u);
+  EXPECT_GT(mailbox.acceptedStamp().received_ns, 0);
+  ASSERT_TRUE(mailbox.adopt(in_loop, 8, stamp));
+  EXPECT_DOUBLE_EQ(in_loop.clearance, 0.03);
+  EXPECT_EQ(stamp.change, 1u);
+  EXPECT_EQ(stamp.received_cycle, 7u);
+  // Two changes before the next cycle: the latest wins (its number says how many were accepted).
+  next.clearance = 0.02;
+  ASSERT_EQ(mailbox.request(next), "");
+  next.clearance = 0.015;
+  ASSERT_EQ(mailbox.request(next), "");
+  ASSERT_TRUE(mailbox.adopt(in_loop, 9, stamp));
+  EXPECT_DOUBLE_EQ(in_loop.clearance, 0.015);
+  EXPECT_EQ(stamp.change, 3u);
+  EXPECT_EQ(stamp.received_cycle, 8u);
+}
+
+TEST(ConfigMailbox, StampsStayConsistentUnderConcurrency) {
+  // A requester thread against a loop thread announcing cycles: every adopted change was received during
+  // the cycle under way or an earlier one, numbers only grow, and the last change is never lost. (How many
+  // cycles after its receipt depends on the scheduling; the process tests measure it in the real node.)
+  ConfigMailbox mailbox(core::ControllerConfig{});
+  std::atomic<bool> done{false};
+  bool consistent = true;
+  std::uint64_t last_change = 0;
+  std::thread loop([&] {
+    core::ControllerConfig config;
+    ConfigChangeStamp stamp;
+    for (std::uint64_t cycle = 1;; ++cycle) {
+      const bool finished = done.load();
+      if (mailbox.adopt(config, cycle, stamp)) {
+        consistent = consistent && stamp.received_cycle <= cycle && stamp.change > last_change;
+        last_change = stamp.change;
+      } else if (finished) {
+        break;
+      }
+    }
+  });
+  for (int i = 0; i < 20000; ++i) {
+    core::ControllerConfig next;
+    next.clearance = 0.001 * (1 + i % 100);
+    ASSERT_EQ(mailbox.request(next), "");
+  }
+  done = true;
+  loop.join();
+  EXPECT_TRUE(consistent);
+  EXPECT_EQ(last_change, 20000u);
+}
+
+TEST(ConfigMailbox, RefusesAHoldTimeoutShorterThanOnePeriod) {
+  ConfigMailbox mailbox(core::ControllerConfig{});
+  core::ControllerConfig next;
+  next.hold_timeout = 0.005;  // the loop period is 8 ms
+  const std::string why = mailbox.request(next);
+  EXPECT_NE(why.find("hold_timeout"), std::string::npos) << why;
+  EXPECT_NE(why.find("loop period"), std::string::npos) << why;
+  EXPECT_EQ(mailbox.acceptedStamp().change, 0u);
 }
 
 TEST(ConfigMailbox, RefusesOutOfRangeValuesNamingTheField) {

@@ -97,6 +97,22 @@ TEST(ControlLoop, AdoptsANewConfigAtTheNextCycle) {
   bool adopted = false;
   while (f.loop.events().pop(event)) adopted = adopted || event.kind == LoopEvent::Kind::kConfigAdopted;
   EXPECT_TRUE(adopted);
+  // Received before the first cycle: adopted by it, and the snapshot says so (-> /cdik/status).
+  EXPECT_EQ(f.snapshot().config_change.change, 1u);
+  EXPECT_EQ(f.snapshot().config_change.received_cycle, 0u);
+  EXPECT_EQ(f.snapshot().config_adopted_cycle, 1u);
+  EXPECT_GE(f.snapshot().config_adoption_delay_us, 0.0);
+
+  // A change received between cycles 3 and 4 is in use from cycle 4: the next cycle boundary.
+  f.loop.runCycle(kStart + secondsToNs(0.038), CycleTrigger::kTimer, 0);
+  f.loop.runCycle(kStart + secondsToNs(0.046), CycleTrigger::kTimer, 0);
+  core::ControllerConfig wider = f.mailbox.accepted();
+  wider.clearance = 0.03;
+  ASSERT_EQ(f.mailbox.request(wider), "");
+  f.loop.runCycle(kStart + secondsToNs(0.054), CycleTrigger::kTimer, 0);
+  EXPECT_EQ(f.snapshot().config_change.change, 2u);
+  EXPECT_EQ(f.snapshot().config_change.received_cycle, 3u);
+  EXPECT_EQ(f.snapshot().config_adopted_cycle, 4u);
 }
 
 TEST(ControlLoop, StaleJointStatesAreAFaultThatHolds) {

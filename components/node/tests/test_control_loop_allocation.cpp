@@ -6,7 +6,12 @@
 #include <cstddef>
 #include <cstdio>
 
+#include <chrono>
+#include <thread>
+
+#include "cdik/node/octomap_pipeline.hpp"
 #include "loop_test_support.hpp"
+#include "support/octomap_fixtures.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t size);
@@ -102,14 +107,83 @@ TEST(ControlLoopAllocation, CyclesAllocateNothing) {
   CountAllocations counter;
   for (int k = 20; k < 600; ++k, now += 8'000'000) {
     f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);  // the producer side, same thread here
+    if (k == 300) {
+      // A runtime parameter change (the parameter server's thread in the node; not counted): the cycle that
+      // adopts it allocates nothing either.
+      g_counting = false;
+      core::ControllerConfig wider = f.mailbox.accepted();
+      wider.clearance = 0.02;
+      EXPECT_EQ(f.mailbox.request(wider), "");
+      g_counting = true;
+    }
     f.loop.runCycle(now, CycleTrigger::kTimer, now);
   }
+  EXPECT_EQ(f.snapshot().config_change.change, 1u) << "the change was not adopted";
   // A missed deadline and the hold take the same path without a target.
   for (int k = 0; k < 50; ++k, now += 8'000'000) f.loop.runCycle(now, CycleTrigger::kWatchdog, now);
   f.loop.publishFinalCommand();
   const long cycles = counter.count();
   EXPECT_EQ(cycles, 0) << "580 tracking + 50 holding cycles allocated " << cycles
                        << " times; the motion core's step() alone allocated " << step_only << " times";
+}
+
+TEST(ControlLoopAllocation, CyclesWithALiveOctomapAllocateNothing) {
+  // The real pipeline (ObstacleIngestor behind the seam) with a map the tool works next to, and a new map
+  // every 25 cycles: the loop's acquire() swaps snapshots and queries them; decoding, building and freeing
+  // happen on the ingestor's worker (the submit is the map intake thread's work and is not counted).
+  struct Reporter final : RejectionReporter {
+    void reportRejection(const std::string&, const std::string&) override { ++count; }
+    std::atomic<int> count{0};
+  } reporter;
+  OctomapPipeline pipeline(ObstaclePipelineContext{&ur10eBox().scene, &ur10eBox().model, &reporter}, {});
+  octomap::OcTree tree(0.02);
+  obstacles::testing::fillBox(tree, Eigen::Vector3d(0.06, -0.68, -0.10), Eigen::Vector3d(0.24, -0.64, 0.02));
+  const obstacles::OctomapMessage message = obstacles::testing::binaryMessage(tree, "world");
+  auto submit = [&](std::int64_t at_ns) {
+    ObstacleMapSample sample;
+    sample.topic = "/octomap_binary";
+    sample.frame_id = message.frame_id;
+    sample.received_ns = at_ns;
+    sample.stamp_ns = at_ns;
+    sample.id = message.id;
+    sample.resolution = message.resolution;
+    sample.data = message.data;
+    pipeline.submit(std::move(sample));
+    ASSERT_TRUE(pipeline.ingestor().waitUntilIdle(std::chrono::seconds(10)));
+  };
+  LoopFixture f({}, &pipeline);
+  const auto& path = ur10eBox().path;
+  std::int64_t now = 1'000'000'000'000LL;
+  submit(now);
+  for (int k = 0; k < 20; ++k, now += 8'000'000) {
+    f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);
+    f.loop.runCycle(now, CycleTrigger::kTimer, now);
+  }
+  long allocations = 0;
+  int contact_cycles = 0;
+  {
+    CountAllocations counter;
+    for (int k = 20; k < 700; ++k, now += 8'000'000) {
+      if (k % 25 == 0) {
+        g_counting = false;  // the map intake thread's part
+        submit(now);
+        std::this_thread::sleep_for(std::chrono::milliseconds(3));  // the worker frees the retired snapshot
+        g_counting = true;
+      }
+      f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);
+      f.loop.runCycle(now, CycleTrigger::kTimer, now);
+      f.loop.snapshots().update();
+      const core::ChainReport& report = f.loop.snapshots().front().chains[0].report;
+      if (report.closest_pair < 0 && report.closest_body_a >= 0 && report.min_distance < 0.03) {
+        ++contact_cycles;
+      }
+    }
+    allocations = counter.count();
+  }
+  EXPECT_GE(f.snapshot().map_version, 25u) << "the maps were not swapped in during the count";
+  EXPECT_GT(contact_cycles, 50) << "the tool never worked next to the map";
+  EXPECT_EQ(reporter.count.load(), 0);
+  EXPECT_EQ(allocations, 0) << "680 cycles with a live map (27 swaps) allocated " << allocations << " times";
 }
 
 }  // namespace
@@ -133,7 +207,8 @@ class DdsCommandWrite : public ::testing::TestWithParam<const char*> {};
 TEST_P(DdsCommandWrite, AllocatesNothingAfterWarmUp) {
   namespace fdds = eprosima::fastdds::dds;
   dds::loadQosFile(std::string(CDIK_SOURCE_DIR) + "/qos/cdik_qos.xml");
-  const int domain = 170 + static_cast<int>(getpid() % 40);
+  // 120..129: the node tests' range (the process tests use 10..119).
+  const int domain = 120 + static_cast<int>(getpid() % 10);
   fdds::DomainParticipant* writer_side = dds::createParticipant(domain, GetParam(), "alloc_writer");
   fdds::DomainParticipant* reader_side = dds::createParticipant(domain, GetParam(), "alloc_reader");
   fdds::TypeSupport type_w(new sensor_msgs::msg::dds_::JointState_PubSubType());

@@ -34,13 +34,17 @@ TEST_INDEX = {
     "test_stop_during_start_up": 5,
     "test_config_validation_errors": 6,
     "test_bimanual_joint_names_are_unique": 7,
-    "test_maps_refused_until_obstacle_ingestion_lands": 8,
+    "test_octomap_blocking_the_path_changes_the_commands": 8,
+    "test_bad_maps_are_rejected_and_the_previous_map_stays": 9,
+    "test_stale_map_holds_or_keeps_as_configured": 10,
 }
 
 
 def domain_for(name):
-    """A domain id (10..229) from this process and the test: distinct across parallel test processes."""
-    return 10 + (os.getpid() * 11 + TEST_INDEX.get(name, 9)) % 220
+    """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
+    node's tests own 10..129 (120..129: its allocation test); 130-159 are the parameter node tests', 160-189
+    the parameters component's, 190-229 the interop tests'."""
+    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 11)) % 110
 
 
 class Process:
@@ -303,20 +307,126 @@ def test_bimanual_joint_names_are_unique(run):
     assert result["states"] == ["STARTING"], result  # no operator: the default postures, no targets
 
 
-def test_maps_refused_until_obstacle_ingestion_lands(run):
-    # The seam: maps reach the node's ObstacleSink; the default one refuses them with a reason on /cdik/status.
-    # When components/obstacles lands this becomes "a map that blocks the path changes the commands".
-    if not MAP_PUBLISHER:
-        pytest.skip("no map publisher")
-    node = run("node", [NODE, "--config", write_config(run.dir, run.domain, "startup: {first_pose_wait: 0}\n")])
-    listener, summary = listener_summary(run, "listener", "--duration", "3")
-    wait_for_text(listener, "first command received", 30)
-    publisher = run("maps", [MAP_PUBLISHER, "--domain", run.domain, "--count", "3", "--bytes", "100000"])
-    finish(publisher)
+# A 4 cm slab of 2 cm voxels in front of the box's +y face, across the first part of the circumnavigation (the
+# operator moves the tool up that face from z = -0.18 m; it reaches the slab's lower edge about 3.3 s in). Its
+# faces lie on the voxel grid, so the map is the slab exactly.
+SLAB = "0.06,-0.68,-0.10,0.24,-0.64,0.02"
+CLEARANCE_M = 0.010
+# The node's distance to a map is exact (issue 4: within 1e-5 m of FCL); what remains is the core's own
+# tracking of the clearance (Table I: 9.99 mm at 10 mm) and a shared host's occasional late cycle.
+MAP_TOLERANCE_M = 0.0005
+
+
+def drive_through(run, name, map_args=None, duration=5.5, config_extra=""):
+    """The node, optionally a map publisher (finished before the operator starts), the listener and the
+    operator along the circumnavigation; returns (listener summary, node output, map publisher output)."""
+    directory = run.dir / name
+    directory.mkdir(exist_ok=True)
+    config = write_config(directory, run.domain, config_extra)
+    node = run(f"{name}_node", [NODE, "--config", config])
+    listener, summary = listener_summary(run, f"{name}_listener", "--duration", duration)  # sees every status
+    maps_output = ""
+    if map_args is not None:
+        publisher = run(f"{name}_maps", [MAP_PUBLISHER, "--domain", run.domain, *map_args])
+        finish(publisher)
+        maps_output = publisher.output()
+    operator = run(f"{name}_operator", [OPERATOR, "--domain", run.domain, "--duration", duration + 1.0])
     finish(listener)
+    finish(operator)
     node.signal(signal.SIGINT)
     assert node.wait(15) == 0, node.output()
-    result = load(summary)
+    return load(summary), node.output(), maps_output
+
+
+def test_octomap_blocking_the_path_changes_the_commands(run):
+    if not MAP_PUBLISHER:
+        pytest.skip("no map publisher")
+    without, _, _ = drive_through(run, "without")
+    with_map, log, _ = drive_through(run, "with", ["--box", SLAB, "--resolution", "0.02", "--count", "1"])
+    assert "obstacle map 1 in use" in log, log
+    # Without the map the tool follows the path at the clearance from the box (~10 mm from the target).
+    assert without["tracking_error_max_mm"] < 20.0, without
+    assert without["map_nearest_statuses"] == 0, without
+    # With it the slab pushes the tool out by its 40 mm while the operator drives through it ...
+    assert with_map["tracking_error_max_mm"] > without["tracking_error_max_mm"] + 25.0, (with_map, without)
+    assert with_map["map_nearest_statuses"] > 10, with_map
+    # ... keeping the clearance from the voxels, and from everything else.
+    assert with_map["map_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, with_map
+    assert with_map["min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, with_map
+    assert 124.0 <= with_map["rate_hz"] <= 126.0, with_map
+    assert with_map["gaps_over_deadline"] <= 3, with_map
+    assert with_map["map_version_last"] == 1, with_map
+
+
+def test_bad_maps_are_rejected_and_the_previous_map_stays(run):
+    if not MAP_PUBLISHER:
+        pytest.skip("no map publisher")
+    # The slab, then a truncated tree and a map in a frame the scene does not know: both refused with their
+    # reason, and the slab (map 1) is what the loop keeps avoiding as the operator drives through it afterwards.
+    result, log, maps = drive_through(run, "bad", ["--box", SLAB, "--resolution", "0.02", "--variants",
+                                                    "good,truncate,frame:odom", "--interval", "0.3"])
+    assert "writing frame:odom" in maps, maps
     rejections = "\n".join(result["rejections"])
-    assert "/octomap_binary: obstacle ingestion not built (100000-byte map)" in rejections, rejections
-    assert result["rejected_inputs"] >= 1, result
+    assert "/octomap_binary: payload of" in rejections and "the data ends before the tree is complete" in rejections, \
+        rejections
+    assert "/octomap_binary: frame 'odom' is not a frame of the scene" in rejections, rejections
+    assert "the previous map stays in use" in rejections, rejections
+    assert result["rejected_inputs"] >= 2, result
+    assert "rejected /octomap_binary: frame 'odom'" in log, log
+    assert "obstacle map 1 in use" in log and "obstacle map 2 in use" not in log, log
+    assert result["map_version_max"] == 1 and result["map_version_last"] == 1, result
+    # The loop kept running ...
+    assert 124.0 <= result["rate_hz"] <= 126.0, result
+    assert result["gaps_over_deadline"] <= 3, result
+    # ... with the previous map: the slab still shapes the motion after the refusals.
+    assert result["map_nearest_statuses"] > 10, result
+    assert result["tracking_error_max_mm"] > 35.0, result
+    assert result["map_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result
+
+
+def test_stale_map_holds_or_keeps_as_configured(run):
+    if not MAP_PUBLISHER:
+        pytest.skip("no map publisher")
+    # obstacle_timeout 0.5 s. One map, then none for a while: stale. With on_stale: hold the node holds with the
+    # reason on /cdik/status and resumes when fresh maps come; with keep it goes on tracking and flags the map.
+    for policy in ["hold", "keep"]:
+        directory = run.dir / policy
+        directory.mkdir()
+        config = write_config(directory, run.domain,
+                              f"parameters: {{obstacle_timeout: 0.5}}\nobstacles: {{on_stale: {policy}}}\n")
+        node = run(f"{policy}_node", [NODE, "--config", config])
+        listener, summary = listener_summary(run, f"{policy}_listener", "--duration", "0")  # until the node stops
+        operator = run(f"{policy}_operator", [OPERATOR, "--domain", run.domain, "--duration", "30"])
+        wait_for_text(listener, "first command received", 30)
+        first = run(f"{policy}_maps1", [MAP_PUBLISHER, "--domain", run.domain, "--box", SLAB, "--count", "1"])
+        finish(first)
+        wait_for_text(node, "obstacle map 1 is stale", 20)
+        fresh = run(f"{policy}_maps2", [MAP_PUBLISHER, "--domain", run.domain, "--box", SLAB, "--count", "0",
+                                        "--rate", "10", "--duration", "1.0"])
+        finish(fresh)
+        # The fresh maps ended: the last of them turns stale too.
+        deadline = time.monotonic() + 20
+        while node.output().count(" is stale (") < 2 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert node.output().count(" is stale (") >= 2, node.output()
+        node.signal(signal.SIGINT)
+        assert node.wait(15) == 0, node.output()
+        finish(listener)
+        operator.stop()
+        result = load(summary)
+        log = node.output()
+        assert result["map_stale_seen"], result
+        assert "is fresh again" in log, log
+        assert 124.0 <= result["rate_hz"] <= 126.0, result
+        states = result["states"]
+        if policy == "hold":
+            assert "obstacle map 1 is stale" in log and "holding" in log, log
+            assert "obstacle map stale (older than obstacle_timeout) or none yet" in result["hold_reasons"], result
+            tracking = states.index("TRACKING")
+            assert "HOLDING" in states[tracking:], states
+            hold = states.index("HOLDING", tracking)
+            assert "TRACKING" in states[hold + 1:], f"no resume after the fresh map: {states}"
+        else:
+            assert "still avoiding it" in log, log
+            assert "obstacle map stale (older than obstacle_timeout) or none yet" not in result["hold_reasons"], \
+                result

@@ -1,5 +1,7 @@
 #include "cdik/obstacles/obstacle_ingestor.hpp"
 
+#include <pthread.h>
+
 #include <limits>
 
 namespace cdik::obstacles {
@@ -15,7 +17,10 @@ ObstacleIngestor::ObstacleIngestor(MapContext context, IngestorOptions options, 
     : context_(std::move(context)), options_(std::move(options)), static_layers_(std::move(static_layers)) {
   options_.build.validate();
   current_ = new ObstacleSnapshot(static_layers_, options_.hits);
-  worker_ = std::thread([this] { run(); });
+  worker_ = std::thread([this] {
+    pthread_setname_np(pthread_self(), "cdik-map-worker");  // names its CPU share in /proc and top -H
+    run();
+  });
 }
 
 ObstacleIngestor::~ObstacleIngestor() {
@@ -60,6 +65,7 @@ LoopObstacles ObstacleIngestor::acquire(std::chrono::steady_clock::time_point no
   const MapLayer* dynamic = current_->dynamicLayer();
   if (dynamic != nullptr) {
     view.sequence = dynamic->sequence;
+    view.stamp_ns = dynamic->stamp_ns;
     view.map_age = std::chrono::duration<double>(now - dynamic->received).count();
     view.stale = obstacle_timeout > 0.0 && view.map_age > obstacle_timeout;
     view.hold = view.stale && options_.stale_policy == StaleMapPolicy::kHold;
@@ -106,7 +112,7 @@ void ObstacleIngestor::run() {
     ObstacleSnapshot* superseded = nullptr;
     if (built.field) {
       std::vector<MapLayer> layers = static_layers_;
-      layers.push_back({std::move(built.field), message.frame_id, false, sequence, message.received});
+      layers.push_back({std::move(built.field), message.frame_id, false, sequence, message.received, message.stamp_ns});
       auto* snapshot = new ObstacleSnapshot(std::move(layers), options_.hits);
       freeRetired();
       superseded = pending_.exchange(snapshot, std::memory_order_acq_rel);

@@ -94,28 +94,54 @@ struct LoopSnapshot {
   double pgs_residual = 0.0;
   int chain_count = 0;
   std::array<ChainSnapshot, core::kMaxChains> chains{};
-  double map_age_s = -1.0;      ///< -1: no map in use
-  double hold_timeout_s = 0.0;  ///< the hold_timeout in force (for the hold reason text)
+  double map_age_s = -1.0;            ///< -1: no map in use
+  std::uint64_t map_version = 0;      ///< the dynamic map in use (ObstacleView::version; 0: none)
+  bool map_stale = false;             ///< it is older than obstacle_timeout
+  double map_write_to_use_ms = -1.0;  ///< its header.stamp (write) to the first cycle using it; -1: unknown
+  double hold_timeout_s = 0.0;        ///< the hold_timeout in force (for the hold reason text)
+  /// The last adopted parameter change (ConfigMailbox): its number (0: the start-up config), the cycle under
+  /// way when it was received, the cycle that first ran with it, and its receipt to its adoption in us.
+  ConfigChangeStamp config_change;
+  std::uint64_t config_adopted_cycle = 0;
+  double config_adoption_delay_us = 0.0;
   std::int64_t time_realtime_ns = 0;
 };
 
 struct LoopEvent {
-  enum class Kind : std::uint8_t { kStarted, kStateChange, kOverrun, kLateWakeup, kStepStatusChange, kConfigAdopted };
+  enum class Kind : std::uint8_t {
+    kStarted,
+    kStateChange,
+    kOverrun,
+    kLateWakeup,
+    kStepStatusChange,
+    kConfigAdopted,
+    kMapInUse,  ///< the first cycle using a new dynamic map (map_version, map_*_ms)
+    kMapStale,  ///< the map in use turned stale (map_age_s)
+    kMapFresh,  ///< a fresh map replaced a stale one
+  };
   Kind kind = Kind::kStarted;
   std::uint64_t cycle = 0;
   std::uint8_t from = 0;  ///< state / step status before (kStateChange, kStepStatusChange)
-  std::uint8_t to = 0;
+  std::uint8_t to = 0;    ///< kMapStale: 1 when the loop holds because of it
   std::uint8_t hold_reason = 0;
-  double compute_us = 0.0;   ///< kOverrun: the cycle's wall time
-  double cpu_us = 0.0;       ///< kOverrun: the cycle's CPU time (wall >> CPU: preempted or blocked)
-  double lateness_us = 0.0;  ///< kLateWakeup / kOverrun: how late the cycle woke
+  double compute_us = 0.0;             ///< kOverrun: the cycle's wall time
+  double cpu_us = 0.0;                 ///< kOverrun: the cycle's CPU time (wall >> CPU: preempted or blocked)
+  double lateness_us = 0.0;            ///< kLateWakeup / kOverrun: how late the cycle woke
+  std::uint64_t map_version = 0;       ///< kMapInUse, kMapStale, kMapFresh
+  double map_write_to_use_ms = -1.0;   ///< kMapInUse: from the map's header.stamp (its write); -1: unknown
+  double map_receive_to_use_ms = 0.0;  ///< kMapInUse: from when the node took it from DDS
+  double map_age_s = 0.0;              ///< kMapStale: its age
+  std::uint64_t change = 0;            ///< kConfigAdopted: the change's number (ConfigChangeStamp)
+  std::uint64_t received_cycle = 0;    ///< kConfigAdopted: the cycle under way when it was received
+  double delay_us = 0.0;               ///< kConfigAdopted: its receipt to its adoption, us
 };
 
 /// One cycle of the timing log.
 struct TimingRecord {
   std::uint64_t cycle = 0;
-  std::int64_t wake_ns = 0;  ///< monotonic
-  double lateness_us = 0.0;  ///< wake-up - scheduled (timer), - pose arrival (pose), - deadline (watchdog)
+  std::int64_t wake_ns = 0;           ///< monotonic
+  std::int64_t command_stamp_ns = 0;  ///< header.stamp of the command written (realtime): matches the listener's
+  double lateness_us = 0.0;           ///< wake-up - scheduled (timer), - pose arrival (pose), - deadline (watchdog)
   double step_us = 0.0;
   double publish_us = 0.0;
   double cycle_us = 0.0;
@@ -195,6 +221,9 @@ class ControlLoop {
   std::uint64_t publish_failures_ = 0;
   NodeState state_ = NodeState::kStarting;
   core::StepStatus last_step_status_ = core::StepStatus::kOk;
+  std::uint64_t map_version_ = 0;
+  bool map_stale_ = false;
+  double map_write_to_use_ms_ = -1.0;
   LoopSnapshot snapshot_;  // the producer's copy of the last snapshot
 
   LatestValueSlot<LoopSnapshot> snapshots_;

@@ -94,6 +94,10 @@ struct NodeConfig {
     int sched_priority = 80;  ///< 1..99
     int cpu = -1;             ///< pin the loop thread to this CPU; -1: no pinning
     bool mlockall = false;    ///< lock all current and future pages (needs CAP_IPC_LOCK or memlock limits)
+    /// 1..99: Fast DDS's own threads (the transports' receive threads that run the pose callbacks, events) are
+    /// created SCHED_FIFO at this priority, so an arriving pose reaches a SCHED_FIFO loop without waiting for
+    /// a CPU behind other processes; 0: they run SCHED_OTHER. Set it below sched_priority.
+    int dds_priority = 0;
   } loop;
 
   struct State {

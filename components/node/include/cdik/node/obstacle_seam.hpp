@@ -6,12 +6,10 @@
 // the loop asks the ObstacleProvider for the snapshot to use; the provider's handoff must be wait-free and the
 // snapshot must stay alive and unchanged until the loop's next acquire() (the loop is the only caller).
 //
-// Until components/obstacles lands, the node runs UnbuiltObstaclePipeline: every map is refused with the
+// The node's pipeline is OctomapPipeline (octomap_pipeline.hpp: cdik::obstacles::ObstacleIngestor behind this
+// seam, the scene's static OctoMaps loaded at start-up), passed as NodeOptions::obstacle_pipeline by
+// apps/cdik_node.cpp. Without a factory the node runs UnbuiltObstaclePipeline: every map is refused with the
 // reason "obstacle ingestion not built" (visible on the status topic) and the loop sees no dynamic obstacles.
-// Plugging the component in: an ObstaclePipeline over cdik::obstacles::ObstacleIngestor (submit() converts the
-// sample to an OctomapMessage and calls ObstacleIngestor::submit; acquire() calls ObstacleIngestor::acquire with
-// steady_clock::time_point(nanoseconds(now_ns)); IngestEvent rejections go to the context's RejectionReporter),
-// passed as NodeOptions::obstacle_pipeline in apps/cdik_node.cpp. Nothing else in the node changes.
 
 #include <cstdint>
 #include <functional>
@@ -56,6 +54,7 @@ struct ObstacleView {
   const core::DynamicObstacleSource* source = nullptr;  ///< nullptr: no dynamic obstacles
   std::uint64_t version = 0;  ///< the dynamic map in use (0: none yet); increases with each new snapshot
   double map_age_s = -1.0;    ///< s since that map was taken from DDS; -1: no map
+  std::int64_t stamp_ns = 0;  ///< that map's header.stamp (CLOCK_REALTIME ns, its write); 0: none / unknown
   bool stale = false;         ///< map_age_s > obstacle_timeout (when the timeout is > 0)
   bool hold = false;          ///< the pipeline asks the loop to hold (e.g. no map yet, if it is configured so)
 };

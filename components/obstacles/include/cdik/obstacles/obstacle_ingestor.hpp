@@ -57,6 +57,7 @@ struct LoopObstacles {
   bool stale = false;                                        ///< map_age > obstacle_timeout (timeout > 0)
   bool hold = false;                                         ///< the policy asks the loop to hold the robot
   bool swapped = false;                                      ///< a new snapshot was taken at this boundary
+  std::int64_t stamp_ns = 0;  ///< the dynamic map's header.stamp (OctomapMessage::stamp_ns; 0: none / unknown)
 };
 
 struct IngestorStatus {

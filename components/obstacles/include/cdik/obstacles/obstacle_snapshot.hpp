@@ -19,6 +19,7 @@ struct MapLayer {
   bool is_static = false;                            ///< static maps never go stale
   std::uint64_t sequence = 0;                        ///< dynamic maps: the ingestor's count of accepted maps
   std::chrono::steady_clock::time_point received{};  ///< when its message arrived
+  std::int64_t stamp_ns = 0;                         ///< its message's header.stamp (realtime ns; 0: unknown)
 };
 
 class ObstacleSnapshot final : public core::DynamicObstacleSource {

@@ -25,6 +25,9 @@ struct OctomapMessage {
   std::vector<std::int8_t> data;  ///< Octomap.data (int8[] on the wire), moved in
   /// When the message arrived (steady clock); a default value means "at submit()". The map's age counts from it.
   std::chrono::steady_clock::time_point received{};
+  /// header.stamp (CLOCK_REALTIME ns; 0: unknown): when the publisher wrote it. Carried to the snapshot so the
+  /// node can report how long a map took from its write to the loop's first cycle using it.
+  std::int64_t stamp_ns = 0;
 };
 
 }  // namespace cdik::obstacles
