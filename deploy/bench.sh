@@ -13,3 +13,13 @@ if [ -d "$root/../shared/data/ur_description" ]; then
 fi
 echo "=== step() cycle time"
 "$build_dir/components/tools/cdik_bench_cycle" --benchmark_counters_tabular=true
+if [ -x "$build_dir/components/node/cdik-latency-bench" ]; then
+  # Issue 5: the node's added latency against the plain ping-pong floor (several runs: the host is shared), with
+  # the loop SCHED_FIFO + mlockall (as a real-time deployment runs it), then the 60 s soak with 1 MiB maps.
+  for run in 1 2 3; do
+    echo "=== node latency vs. floor, run $run (cdik_participant, loop SCHED_FIFO)"
+    "$build_dir/components/node/cdik-latency-bench" --seconds 20 --node-realtime --domain $((232 - run % 2))
+  done
+  echo "=== node soak: 60 s at 125 Hz, 1 MiB OctoMaps at 10 Hz (loop SCHED_FIFO)"
+  CDIK_SOAK_ARGS="loop: {sched_fifo: true, sched_priority: 80, mlockall: true}" "$root/deploy/soak.sh" "$build_dir" 60
+fi
