@@ -4,3 +4,8 @@
 add_test(NAME find_package_cdik
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_find_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(find_package_cdik PROPERTIES LABELS package)
+
+# Interoperability with ROS 2-style Python nodes on Cyclone DDS, across hosts, and the wire check (issue 7).
+if(CDIK_BUILD_NODE)
+  add_subdirectory(interop)
+endif()

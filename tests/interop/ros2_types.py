@@ -1,15 +1,22 @@
-"""ROS 2 message types as a ROS 2 node on rmw_cyclonedds puts them on the wire.
+"""ROS 2 message types and QoS profiles as a ROS 2 node on rmw_cyclonedds puts them on the wire.
 
-Each class is an `@final` IDL struct whose typename is the ROS 2 DDS name (`pkg::msg::dds_::T_`), so a
-Cyclone DDS participant using them is, on the wire, a ROS 2 node (see ../shared/NOTES-ros2-wire.md).
-Written independently of cdik's IDL files: the wire tests compare cdik's C++ encoding with this one.
+The one Python module of ROS 2 types for cdik's tests (the interop suite in this folder and
+components/parameters/tests/test_cyclone_peer.py). Each class is an `@final` IDL struct whose typename is the
+ROS 2 DDS name (`pkg::msg::dds_::T_`), field for field as rosidl generates it, so a Cyclone DDS participant using
+them is, on the wire, a ROS 2 node (../shared/NOTES-ros2-wire.md). Written from the ROS message definitions, not
+from cdik's IDL files: the wire test compares cdik's C++ encoding with this one. cdik's own types (cdik_msgs) are
+at the end; test_types_match_idl.py checks them (and these) against idl/ field by field.
+
+QoS: the ROS 2 profiles (rclpy/rclcpp presets) with XCDR1, as rmw_cyclonedds sets them.
 """
 from dataclasses import dataclass, field
-from typing import List
 
 import cyclonedds.idl.annotations as annotate
+from cyclonedds.core import Policy, Qos
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import bounded_str, float64, int8, int32, int64, sequence, uint8, uint32, uint64, array
+from cyclonedds.idl.types import (array, bounded_str, byte, float64, int8, int32, int64, sequence, uint8, uint32,
+                                   uint64)
+from cyclonedds.util import duration
 
 
 def ros_type(name):
@@ -132,7 +139,7 @@ class ParameterValue(IdlStruct, typename=ros_type("rcl_interfaces/msg/ParameterV
     integer_value: int64 = 0
     double_value: float64 = 0.0
     string_value: str = ""
-    byte_array_value: sequence[uint8] = field(default_factory=list)
+    byte_array_value: sequence[byte] = field(default_factory=list)
     bool_array_value: sequence[bool] = field(default_factory=list)
     integer_array_value: sequence[int64] = field(default_factory=list)
     double_array_value: sequence[float64] = field(default_factory=list)
@@ -175,5 +182,143 @@ class SetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::SetP
     results: sequence[SetParametersResult] = field(default_factory=list)
 
 
+@dataclass
+@annotate.final
+class GetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+    names: sequence[str] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class GetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+    values: sequence[ParameterValue] = field(default_factory=list)
+
+
 def double_parameter(name, value):
     return Parameter(name=name, value=ParameterValue(type=PARAMETER_DOUBLE, double_value=float(value)))
+
+
+# rmw_dds_common: the node graph (topic ros_discovery_info). Gid is 16 bytes since 2023 (Humble: 24, same name).
+@dataclass
+@annotate.final
+class Gid(IdlStruct, typename=ros_type("rmw_dds_common/msg/Gid")):
+    data: array[uint8, 16] = field(default_factory=lambda: [0] * 16)
+
+
+@dataclass
+@annotate.final
+class NodeEntitiesInfo(IdlStruct, typename=ros_type("rmw_dds_common/msg/NodeEntitiesInfo")):
+    node_namespace: bounded_str[256] = ""
+    node_name: bounded_str[256] = ""
+    reader_gid_seq: sequence[Gid] = field(default_factory=list)
+    writer_gid_seq: sequence[Gid] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class ParticipantEntitiesInfo(IdlStruct, typename=ros_type("rmw_dds_common/msg/ParticipantEntitiesInfo")):
+    gid: Gid = field(default_factory=Gid)
+    node_entities_info_seq: sequence[NodeEntitiesInfo] = field(default_factory=list)
+
+
+# cdik's own types (idl/cdik_msgs): no ROS package, same naming rules.
+@dataclass
+@annotate.final
+class ParameterUpdateResult(IdlStruct, typename="cdik_msgs::msg::dds_::ParameterUpdateResult_"):
+    name: str = ""
+    successful: bool = False
+    reason: str = ""
+    requested_value: ParameterValue = field(default_factory=ParameterValue)
+    value: ParameterValue = field(default_factory=ParameterValue)
+    request_writer_guid: array[uint8, 16] = field(default_factory=lambda: [0] * 16)
+    request_sequence_number: int64 = 0
+
+
+@dataclass
+@annotate.final
+class ChainStatus(IdlStruct, typename="cdik_msgs::msg::dds_::ChainStatus_"):
+    chain: str = ""
+    min_distance: float64 = 0.0
+    closest_pair: str = ""
+    constraints_active: bool = False
+    contact_count: uint32 = 0
+    pgs_iterations: uint32 = 0
+    pgs_residual: float64 = 0.0
+    min_self_distance: float64 = 0.0
+    closest_self_pair: str = ""
+    target_valid: bool = False
+    position_error_m: float64 = 0.0
+    orientation_error_rad: float64 = 0.0
+
+
+STATUS_STATES = {0: "STARTING", 1: "TRACKING", 2: "HOLDING", 3: "FAULT", 4: "STOPPED"}
+
+
+@dataclass
+@annotate.final
+class Status(IdlStruct, typename="cdik_msgs::msg::dds_::Status_"):
+    header: Header = field(default_factory=Header)
+    state: uint8 = 0
+    chains: sequence[ChainStatus] = field(default_factory=list)
+    ik_time_us: float64 = 0.0
+    cds_time_us: float64 = 0.0
+    cycle_time_us: float64 = 0.0
+    cycle_count: uint64 = 0
+    overrun_count: uint64 = 0
+    deadline_miss_count: uint64 = 0
+    map_age_s: float64 = 0.0
+    last_rejected_input: str = ""
+    last_rejection_reason: str = ""
+    command_deadline_miss_count: uint64 = 0
+    rejected_input_count: uint64 = 0
+    wakeup_jitter_p99_us: float64 = 0.0
+    wakeup_jitter_max_us: float64 = 0.0
+    publish_time_us: float64 = 0.0
+    step_status: str = ""
+    hold_reason: str = ""
+    parameter_change: uint64 = 0
+    parameter_received_cycle: uint64 = 0
+    parameter_adopted_cycle: uint64 = 0
+    parameter_adoption_delay_us: float64 = 0.0
+    map_version: uint64 = 0
+    map_stale: bool = False
+    map_write_to_use_ms: float64 = 0.0
+
+
+# --- QoS: ROS 2's presets (rmw_qos_profile_*), all with XCDR1 -------------------------------------------------
+
+
+def _qos(*policies):
+    return Qos(*policies, Policy.DataRepresentation(use_cdrv0_representation=True))
+
+
+def _deadline(deadline_s):
+    return [Policy.Deadline(duration(seconds=deadline_s))] if deadline_s else []
+
+
+def sensor_data_qos(depth=5, deadline_s=None):
+    """rclpy qos_profile_sensor_data: BEST_EFFORT, VOLATILE, KEEP_LAST 5 (optionally a deadline)."""
+    return _qos(Policy.Reliability.BestEffort, Policy.Durability.Volatile, Policy.History.KeepLast(depth),
+                *_deadline(deadline_s))
+
+
+def default_qos(depth=10, deadline_s=None):
+    """rclpy QoSProfile(depth=10), the default for topics and services: RELIABLE, VOLATILE, KEEP_LAST."""
+    return _qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.Durability.Volatile,
+                Policy.History.KeepLast(depth), *_deadline(deadline_s))
+
+
+def latched_qos(depth=1):
+    """A latched topic (octomap_server's maps): RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1."""
+    return _qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.Durability.TransientLocal,
+                Policy.History.KeepLast(depth))
+
+
+def parameter_events_qos():
+    """rmw_qos_profile_parameter_events: RELIABLE, VOLATILE, KEEP_LAST 1000."""
+    return default_qos(1000)
+
+
+def services_qos():
+    """rmw_qos_profile_services_default: RELIABLE, VOLATILE, KEEP_LAST 10."""
+    return default_qos(10)

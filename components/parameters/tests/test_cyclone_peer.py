@@ -12,119 +12,30 @@ The server is tests/param_test_server.cpp, started here on the domain in CDIK_PA
 import os
 import selectors
 import subprocess
+import sys
 import time
-from dataclasses import dataclass, field
+from pathlib import Path
 from typing import List
 
 import pytest
-from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
-from cyclonedds.idl import IdlStruct
-from cyclonedds.idl import annotations as annotate
-from cyclonedds.idl import types
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
-from cyclonedds.util import duration
 
-# --- ROS 2 types with their DDS names, @final (XCDR1), field for field as rosidl generates them -----------------
+# The project's one module of ROS 2 types and QoS (tests/interop/ros2_types.py), shared with the interop suite.
+sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "interop"))
+from ros2_types import (PARAMETER_DOUBLE as DOUBLE, GetParametersRequest, GetParametersResponse,  # noqa: E402
+                        ParameterEvent, Parameter, ParameterUpdateResult, SetParametersRequest,
+                        SetParametersResponse, default_qos, double_parameter as double)
 
-
-@dataclass
-@annotate.final
-class Time_(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: types.int32 = 0
-    nanosec: types.uint32 = 0
-
-
-@dataclass
-@annotate.final
-class ParameterValue_(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterValue_"):
-    type: types.uint8 = 0
-    bool_value: bool = False
-    integer_value: types.int64 = 0
-    double_value: types.float64 = 0.0
-    string_value: str = ""
-    byte_array_value: types.sequence[types.byte] = field(default_factory=list)
-    bool_array_value: types.sequence[bool] = field(default_factory=list)
-    integer_array_value: types.sequence[types.int64] = field(default_factory=list)
-    double_array_value: types.sequence[types.float64] = field(default_factory=list)
-    string_array_value: types.sequence[str] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class Parameter_(IdlStruct, typename="rcl_interfaces::msg::dds_::Parameter_"):
-    name: str = ""
-    value: ParameterValue_ = field(default_factory=ParameterValue_)
-
-
-@dataclass
-@annotate.final
-class ParameterEvent_(IdlStruct, typename="rcl_interfaces::msg::dds_::ParameterEvent_"):
-    stamp: Time_ = field(default_factory=Time_)
-    node: str = ""
-    new_parameters: types.sequence[Parameter_] = field(default_factory=list)
-    changed_parameters: types.sequence[Parameter_] = field(default_factory=list)
-    deleted_parameters: types.sequence[Parameter_] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class SetParametersResult_(IdlStruct, typename="rcl_interfaces::msg::dds_::SetParametersResult_"):
-    successful: bool = False
-    reason: str = ""
-
-
-@dataclass
-@annotate.final
-class SetParameters_Request_(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Request_"):
-    parameters: types.sequence[Parameter_] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class SetParameters_Response_(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Response_"):
-    results: types.sequence[SetParametersResult_] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class GetParameters_Request_(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
-    names: types.sequence[str] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class GetParameters_Response_(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
-    values: types.sequence[ParameterValue_] = field(default_factory=list)
-
-
-@dataclass
-@annotate.final
-class ParameterUpdateResult_(IdlStruct, typename="cdik_msgs::msg::dds_::ParameterUpdateResult_"):
-    name: str = ""
-    successful: bool = False
-    reason: str = ""
-    requested_value: ParameterValue_ = field(default_factory=ParameterValue_)
-    value: ParameterValue_ = field(default_factory=ParameterValue_)
-    request_writer_guid: types.array[types.uint8, 16] = field(default_factory=lambda: [0] * 16)
-    request_sequence_number: types.int64 = 0
-
-
-DOUBLE = 3
 MATCH_TIMEOUT_S = 20.0
 REPLY_TIMEOUT_S = 10.0
 
 
-def qos(depth: int) -> Qos:
+def qos(depth: int):
     # RELIABLE + VOLATILE + KEEP_LAST, XCDR1: ROS 2's topic, service and (depth 1000) parameter-events QoS.
-    return Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.Durability.Volatile,
-               Policy.History.KeepLast(depth), Policy.DataRepresentation(use_cdrv0_representation=True))
-
-
-def double(name: str, value: float) -> Parameter_:
-    return Parameter_(name=name, value=ParameterValue_(type=DOUBLE, double_value=value))
+    return default_qos(depth)
 
 
 def wait_until(condition, timeout_s: float, what: str) -> None:
@@ -192,17 +103,17 @@ def peer():
         return Topic(participant, name, type_)
 
     endpoints = {
-        "events": DataReader(participant, topic("rt/parameter_events", ParameterEvent_), qos=qos(1000)),
-        "updates": DataWriter(participant, topic("rt/cdik/parameter_updates", Parameter_), qos=qos(10)),
-        "results": DataReader(participant, topic("rt/cdik/parameter_update_results", ParameterUpdateResult_),
+        "events": DataReader(participant, topic("rt/parameter_events", ParameterEvent), qos=qos(1000)),
+        "updates": DataWriter(participant, topic("rt/cdik/parameter_updates", Parameter), qos=qos(10)),
+        "results": DataReader(participant, topic("rt/cdik/parameter_update_results", ParameterUpdateResult),
                               qos=qos(10)),
-        "set_request": DataWriter(participant, topic("rq/cdik/set_parametersRequest", SetParameters_Request_),
+        "set_request": DataWriter(participant, topic("rq/cdik/set_parametersRequest", SetParametersRequest),
                                   qos=qos(10)),
-        "set_reply": DataReader(participant, topic("rr/cdik/set_parametersReply", SetParameters_Response_),
+        "set_reply": DataReader(participant, topic("rr/cdik/set_parametersReply", SetParametersResponse),
                                 qos=qos(10)),
-        "get_request": DataWriter(participant, topic("rq/cdik/get_parametersRequest", GetParameters_Request_),
+        "get_request": DataWriter(participant, topic("rq/cdik/get_parametersRequest", GetParametersRequest),
                                   qos=qos(10)),
-        "get_reply": DataReader(participant, topic("rr/cdik/get_parametersReply", GetParameters_Response_),
+        "get_reply": DataReader(participant, topic("rr/cdik/get_parametersReply", GetParametersResponse),
                                 qos=qos(10)),
     }
     # The events reader exists before the server starts, so the VOLATILE start-up event reaches it.
@@ -264,7 +175,7 @@ def test_b_parameter_topic_changes_clearance_and_reports_each_outcome(peer):
 
 def test_c_service_topics_with_rmw_fastrtps_payloads_and_no_request_id(peer):
     endpoints, _ = peer
-    endpoints["set_request"].write(SetParameters_Request_(parameters=[double("clearance", 0.015),
+    endpoints["set_request"].write(SetParametersRequest(parameters=[double("clearance", 0.015),
                                                                       double("horizon", 5.0)]))
     reply = take_one(endpoints["set_reply"])
     assert reply is not None, "no reply on rr/cdik/set_parametersReply (fallback to the request's identity?)"
@@ -274,7 +185,7 @@ def test_c_service_topics_with_rmw_fastrtps_payloads_and_no_request_id(peer):
     assert event is not None
     assert [(p.name, p.value.double_value) for p in event.changed_parameters] == [("clearance", 0.015)]
 
-    endpoints["get_request"].write(GetParameters_Request_(names=["clearance", "horizon"]))
+    endpoints["get_request"].write(GetParametersRequest(names=["clearance", "horizon"]))
     got = take_one(endpoints["get_reply"])
     assert got is not None
     assert [v.double_value for v in got.values] == [pytest.approx(0.015),

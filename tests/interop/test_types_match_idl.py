@@ -1,0 +1,100 @@
+"""The Python ROS 2 types (ros2_types.py) against cdik's IDL (idl/), member by member.
+
+ros2_types.py is written from the ROS message definitions, independently of idl/. A @final struct whose members
+differ on the two sides does not match on the wire (or decodes garbage), so a drift on either side (a field added
+to cdik_msgs/Status, a ROS type written wrongly) fails here, by name, instead of as a silent non-match in the
+process tests.
+"""
+import os
+import re
+import sys
+import typing
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import ros2_types  # noqa: E402
+from cyclonedds.idl import IdlStruct  # noqa: E402
+
+SOURCE_DIR = Path(os.environ.get("CDIK_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+
+IDL_PRIMITIVES = {"double": "float64", "float": "float32", "boolean": "bool", "string": "str", "octet": "byte",
+                  "int8": "int8", "uint8": "uint8", "int16": "int16", "uint16": "uint16", "int32": "int32",
+                  "uint32": "uint32", "int64": "int64", "uint64": "uint64"}
+
+
+def idl_structs():
+    """{'pkg::msg::dds_::T_': [(member, normalised type), ...]} from every IDL file."""
+    structs = {}
+    for path in sorted((SOURCE_DIR / "idl").rglob("*.idl")):
+        text = re.sub(r"/\*.*?\*/", "", path.read_text(), flags=re.S)
+        text = re.sub(r"//[^\n]*", "", text)
+        modules = []
+        current = None
+        for token in re.findall(r"module\s+\w+\s*\{|struct\s+\w+\s*\{|\};|[^;{}]+;", text):
+            token = token.strip()
+            if token.startswith("module"):
+                modules.append(token.split()[1].rstrip("{"))
+            elif token.startswith("struct"):
+                current = "::".join(modules + [token.split()[1].rstrip("{")])
+                structs[current] = []
+            elif token == "};":
+                if current is not None:
+                    current = None
+                elif modules:
+                    modules.pop()
+            elif current is not None and not token.startswith("#"):
+                member = re.match(r"(?:@\w+\s+)*(.+?)\s+(\w+)\s*(\[\s*(\d+)\s*\])?\s*;$", token)
+                assert member, f"{path}: cannot read member '{token}'"
+                kind = normalise_idl(member.group(1).replace(" ", ""))
+                if member.group(4):
+                    kind = f"array[{kind},{member.group(4)}]"
+                structs[current].append((member.group(2), kind))
+    return structs
+
+
+def normalise_idl(kind):
+    if kind.startswith("sequence<"):
+        return f"sequence[{normalise_idl(kind[len('sequence<'):-1])}]"
+    if kind.startswith("string<"):
+        return f"str<={kind[len('string<'):-1]}"
+    return IDL_PRIMITIVES.get(kind, kind)
+
+
+def normalise_python(hint):
+    """The same normal form from a cyclonedds annotation."""
+    if hint is str:
+        return "str"
+    if hint is bool:
+        return "bool"
+    if isinstance(hint, type) and issubclass(hint, IdlStruct):
+        return hint.__idl_typename__.replace(".", "::")
+    meta = typing.get_args(hint)
+    if meta:  # Annotated[base, idl-meta]
+        spec = meta[1]
+        name = type(spec).__name__
+        if name == "sequence":
+            return f"sequence[{normalise_python(spec.subtype)}]"
+        if name == "bounded_str":
+            return f"str<={spec.max_length}"
+        if name == "array":
+            return f"array[{normalise_python(spec.subtype)},{spec.length}]"
+        if isinstance(spec, str):
+            return spec
+    raise AssertionError(f"unknown annotation {hint!r}")
+
+
+PYTHON_TYPES = [c for c in vars(ros2_types).values()
+                if isinstance(c, type) and issubclass(c, IdlStruct) and c is not IdlStruct]
+
+
+@pytest.mark.parametrize("python_type", PYTHON_TYPES, ids=lambda c: c.__name__)
+def test_python_type_equals_idl(python_type):
+    structs = idl_structs()
+    name = python_type.__idl_typename__.replace(".", "::")
+    assert name in structs, f"{name}: no such struct in idl/ (known: {sorted(structs)})"
+    hints = typing.get_type_hints(python_type, include_extras=True)
+    python_members = [(member, normalise_python(hint)) for member, hint in hints.items()]
+    assert python_members == structs[name], f"{name}: tests/interop/ros2_types.py differs from idl/"
+    assert python_type.__idl_annotations__.get("extensibility") == "final", f"{name} must be @final"
