@@ -340,7 +340,9 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
     spdlog::warn("the start state overlaps an obstacle or itself by {:.1f} mm: the motion core pushes it out",
                  -start.min_distance * 1e3);
   }
-  if (n.config.state.source == StateSource::kInternal) {
+  // Only a start state that is itself derived from the first poses may move before the first command: the
+  // robot is assumed to be at initial_q or the default posture, and the loop pushes those out smoothly.
+  if (n.config.state.source == StateSource::kInternal && start.from_first_pose_ik) {
     settleStartFor(n.model, n.mailbox->accepted(), n.pose_intakes, *n.obstacles, start);
   }
 

@@ -252,7 +252,9 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   config.loop.sched_priority = loop.integer("sched_priority", config.loop.sched_priority, 1, 99);
   config.loop.cpu = loop.integer("cpu", config.loop.cpu, -1, 1023);
   config.loop.mlockall = loop.boolean("mlockall", config.loop.mlockall);
-  config.loop.dds_priority = loop.integer("dds_priority", config.loop.dds_priority, 0, 99);
+  // FIFO DDS threads at or above the loop's priority (or beside a SCHED_OTHER loop) would preempt the loop.
+  config.loop.dds_priority = loop.integer("dds_priority", config.loop.dds_priority, 0,
+                                          config.loop.sched_fifo ? config.loop.sched_priority - 1 : 0);
 
   const Section state = root.child("state", {"source", "timeout"});
   config.state.source =

@@ -23,6 +23,7 @@ SettleResult settleStartState(const core::SceneModel& model, const core::Control
 
   SettleResult result;
   result.q = q_start;
+  int settled_in_a_row = 0;
   for (int cycle = 0; cycle < max_cycles; ++cycle) {
     core::step(model, config, workspace, input, output);
     input.q = output.q_command;
@@ -38,10 +39,12 @@ SettleResult settleStartState(const core::SceneModel& model, const core::Control
     result.min_distance = distance;
     result.min_self_distance = self_distance;
     result.max_speed = output.qd_command.size() > 0 ? output.qd_command.cwiseAbs().maxCoeff() : 0.0;
-    // The report is measured at the cycle's start state: one more cycle at rest confirms it for q_command.
+    // The distances are measured at the cycle's start state, not at q_command: a second settled cycle in a row
+    // confirms them for the q returned.
     result.settled = distance >= config.clearance - tolerance && self_distance >= config.self_clearance - tolerance &&
                      result.max_speed < kRestSpeed;
-    if (result.settled && cycle > 0) break;
+    settled_in_a_row = result.settled ? settled_in_a_row + 1 : 0;
+    if (settled_in_a_row >= 2) break;
   }
   return result;
 }

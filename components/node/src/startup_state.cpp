@@ -100,6 +100,7 @@ StartState chooseStartState(const StartupInputs& inputs) {
       const auto ik = core::findCollisionFreeIk(model, inputs.config, targets, core::IkSearchOptions{}, why);
       if (ik) {
         start.q = ik->q;
+        start.from_first_pose_ik = true;
         start.origin = "a collision-free IK of the first operator poses (" + std::to_string(ik->starts_tried) +
                        " starts, " + std::to_string(ik->solutions_found) + " converged, " +
                        std::to_string(static_cast<int>(nsToSeconds(monotonicNs() - t0) * 1e3)) + " ms)";

@@ -26,7 +26,8 @@ class DdsPair : public ::testing::Test {
  protected:
   void SetUp() override {
     dds::loadQosFile(std::string(CDIK_SOURCE_DIR) + "/qos/cdik_qos.xml");
-    const int domain = 120 + static_cast<int>(getpid() % 40);
+    // 136..159: free of the process tests (10..119), the allocation test (120..129) and the parameter tests (130..135).
+    const int domain = 136 + static_cast<int>(getpid() % 24);
     writer_side = dds::createParticipant(domain, "cdik_participant_shm", "endpoint_test_writer");
     reader_side = dds::createParticipant(domain, "cdik_participant_shm", "endpoint_test_reader");
     publisher = dds::createPublisher(writer_side);

@@ -112,6 +112,8 @@ TEST(NodeConfig, NumbersNameTheValueAndTheRange) {
   expectError("dds: {domain_id: 300}\n", {"dds.domain_id", "300", "0..232"});
   expectError("qos: {deadline_allowance: 0.5}\n", {"qos.deadline_allowance", "0.5", "(0, 0.1] s"});
   expectError("loop: {sched_priority: 0}\n", {"loop.sched_priority", "1..99"});
+  expectError("loop: {sched_fifo: true, sched_priority: 80, dds_priority: 80}\n", {"loop.dds_priority", "80", "0..79"});
+  expectError("loop: {dds_priority: 70}\n", {"loop.dds_priority", "70", "0..0"});
   expectError("input: {max_pose_age: -1}\n", {"input.max_pose_age", "-1", "[0, 3600] s"});
   expectError("state: {timeout: fast}\n", {"state.timeout", "'fast'", "not a finite number"});
   expectError("dds: {domain_id: 1.5}\n", {"dds.domain_id", "'1.5'", "not an integer"});

@@ -3,7 +3,7 @@ the real cdik-param client (the six ROS 2 services), the concurrent test clients
 Cyclone DDS Python peer (another vendor: the parameter topic, /parameter_events, ros_discovery_info). The node's
 /cdik/status is followed through `cdik-listener --status-jsonl` (one JSON line per status as it arrives).
 
-Every test runs on its own DDS domain in 130..159 (see DOMAINS) and waits for conditions (lines in a log or the
+Every test runs on its own DDS domain in 130..135 (see DOMAINS) and waits for conditions (lines in a log or the
 status file, matched readers), never a fixed time for discovery.
 
 Run by ctest (components/node/tests/CMakeLists.txt, cdik_node_parameters.<case>) with the executables in
@@ -22,7 +22,8 @@ from pathlib import Path
 import pytest
 import yaml
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # cyclone_peer.py
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # cyclone_peer.py, process_support.py
+from process_support import finish, process_runner, wait_for_text, write_config  # noqa: E402
 
 NODE = os.environ.get("CDIK_NODE_EXE", "")
 OPERATOR = os.environ.get("CDIK_OPERATOR_EXE", "")
@@ -33,7 +34,7 @@ SOURCE_DIR = Path(os.environ.get("CDIK_SOURCE_DIR", Path(__file__).resolve().par
 
 pytestmark = pytest.mark.skipif(not (NODE and OPERATOR and LISTENER and PARAM), reason="executables not given")
 
-# One domain per test, 130..159 (the node's parameter tests; other suites use other ranges).
+# One domain per test, 130..135 (the node's parameter tests; test_dds_endpoints uses 136..159, other suites other ranges).
 DOMAINS = {
     "test_clearance_change_settles_within_the_horizon": 130,
     "test_every_rejection_keeps_the_old_value_and_reaches_the_status": 131,
@@ -57,24 +58,7 @@ NODE_TOPICS = ["/arm/target_pose", "/octomap_binary", "/cdik/joint_command", "/c
 @pytest.fixture
 def run(tmp_path, request):
     """Starts processes in tmp_path; whatever is still running at the end is stopped (by its own pid)."""
-    started = []
-
-    def start(name, args, **kwargs):
-        process = Process(name, [str(a) for a in args], tmp_path, **kwargs)
-        started.append(process)
-        return process
-
-    start.dir = tmp_path
-    start.domain = DOMAINS[request.node.name]
-    yield start
-    for process in started:
-        process.stop()
-
-
-def write_config(directory, domain, extra=""):
-    path = directory / "cdik.yaml"
-    path.write_text(f"dds: {{domain_id: {domain}}}\nlogging: {{level: info}}\n{extra}")
-    return path
+    yield from process_runner(tmp_path, DOMAINS[request.node.name])
 
 
 def cdik_param(run, *args, timeout_s=20):
@@ -149,62 +133,6 @@ def face_trajectory(path, seconds=40.0):
         rows.append(f"{t:.3f},arm,{x:.6f},-0.68,0.0,{half:.9f},0.0,0.0,{half:.9f}")
     path.write_text("\n".join(rows) + "\n")
     return path
-
-
-class Process:
-    """A child process with its output in files (stdin optionally a pipe, for clients that wait for "go")."""
-
-    def __init__(self, name, args, directory, stdin=None):
-        self.name = name
-        self.stdout_path = directory / f"{name}.stdout"
-        self.stderr_path = directory / f"{name}.stderr"
-        self._stdout = open(self.stdout_path, "w")
-        self._stderr = open(self.stderr_path, "w")
-        self.popen = subprocess.Popen(args, stdout=self._stdout, stderr=self._stderr, stdin=stdin)
-
-    def output(self):
-        return self.stdout_path.read_text() + self.stderr_path.read_text()
-
-    def wait(self, timeout):
-        try:
-            return self.popen.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.popen.kill()
-            self.popen.wait()
-            raise AssertionError(f"{self.name} did not finish within {timeout} s:\n{self.output()}")
-
-    def signal(self, number):
-        self.popen.send_signal(number)
-
-    def stop(self):
-        if self.popen.poll() is None:
-            self.popen.send_signal(signal.SIGTERM)
-            try:
-                self.popen.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.popen.kill()
-                self.popen.wait()
-        if self.popen.stdin:
-            self.popen.stdin.close()
-        self._stdout.close()
-        self._stderr.close()
-
-
-def wait_for_text(process, text, timeout):
-    """Polls the process's output until `text` appears (a condition, not a fixed wait)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if text in process.output():
-            return
-        if process.popen.poll() is not None:
-            break
-        time.sleep(0.02)
-    raise AssertionError(f"'{text}' not seen from {process.name} within {timeout} s:\n{process.output()}")
-
-
-def finish(process, timeout=40):
-    code = process.wait(timeout)
-    assert code == 0, f"{process.name} exited with {code}:\n{process.output()}"
 
 
 # --- clearance while tracking along the obstacle -------------------------------------------------------------

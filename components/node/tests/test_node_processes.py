@@ -11,11 +11,14 @@ CDIK_LISTENER_EXE, CDIK_MAP_PUBLISHER_EXE.
 import json
 import os
 import signal
-import subprocess
+import sys
 import time
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from process_support import finish, process_runner, wait_for_text, write_config  # noqa: E402
 
 NODE = os.environ.get("CDIK_NODE_EXE", "")
 OPERATOR = os.environ.get("CDIK_OPERATOR_EXE", "")
@@ -42,92 +45,21 @@ TEST_INDEX = {
 
 def domain_for(name):
     """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
-    node's tests own 10..129 (120..129: its allocation test); 130-159 are the parameter node tests', 160-189
-    the parameters component's, 190-229 the interop tests'."""
+    node's tests own 10..159 (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the
+    endpoint test); 160-189 are the parameters component's, 190-229 the interop tests'."""
     return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 11)) % 110
-
-
-class Process:
-    def __init__(self, name, args, directory):
-        self.name = name
-        self.stdout_path = directory / f"{name}.stdout"
-        self.stderr_path = directory / f"{name}.stderr"
-        self._stdout = open(self.stdout_path, "w")
-        self._stderr = open(self.stderr_path, "w")
-        self.popen = subprocess.Popen(args, stdout=self._stdout, stderr=self._stderr)
-
-    def output(self):
-        # The child writes the files itself; ours are only its inherited descriptors.
-        return self.stdout_path.read_text() + self.stderr_path.read_text()
-
-    def wait(self, timeout):
-        try:
-            code = self.popen.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            self.popen.kill()
-            self.popen.wait()
-            raise AssertionError(f"{self.name} did not finish within {timeout} s:\n{self.output()}")
-        return code
-
-    def signal(self, number):
-        self.popen.send_signal(number)
-
-    def stop(self):
-        if self.popen.poll() is None:
-            self.popen.send_signal(signal.SIGTERM)
-            try:
-                self.popen.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                self.popen.kill()
-                self.popen.wait()
-        self._stdout.close()
-        self._stderr.close()
 
 
 @pytest.fixture
 def run(tmp_path, request):
     """Starts processes in tmp_path; whatever is still running at the end is stopped (by its own pid)."""
-    started = []
-
-    def start(name, args):
-        process = Process(name, [str(a) for a in args], tmp_path)
-        started.append(process)
-        return process
-
-    start.dir = tmp_path
-    start.domain = domain_for(request.node.name)
-    yield start
-    for process in started:
-        process.stop()
-
-
-def wait_for_text(process, text, timeout):
-    """Polls the process's output until `text` appears (a condition, not a fixed wait)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if text in process.output():
-            return
-        if process.popen.poll() is not None:
-            break
-        time.sleep(0.02)
-    raise AssertionError(f"'{text}' not seen from {process.name} within {timeout} s:\n{process.output()}")
-
-
-def write_config(directory, domain, extra=""):
-    path = directory / "cdik.yaml"
-    path.write_text(f"dds: {{domain_id: {domain}}}\nlogging: {{level: info}}\n{extra}")
-    return path
+    yield from process_runner(tmp_path, domain_for(request.node.name))
 
 
 def listener_summary(run, name, *extra):
     summary = run.dir / f"{name}.json"
     process = run(name, [LISTENER, "--domain", run.domain, "--summary-json", summary, *extra])
     return process, summary
-
-
-def finish(process, timeout=40):
-    code = process.wait(timeout)
-    assert code == 0, f"{process.name} exited with {code}:\n{process.output()}"
 
 
 def load(summary):

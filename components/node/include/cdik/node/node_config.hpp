@@ -96,7 +96,7 @@ struct NodeConfig {
     bool mlockall = false;    ///< lock all current and future pages (needs CAP_IPC_LOCK or memlock limits)
     /// 1..99: Fast DDS's own threads (the transports' receive threads that run the pose callbacks, events) are
     /// created SCHED_FIFO at this priority, so an arriving pose reaches a SCHED_FIFO loop without waiting for
-    /// a CPU behind other processes; 0: they run SCHED_OTHER. Set it below sched_priority.
+    /// a CPU behind other processes; 0: they run SCHED_OTHER. Allowed only below sched_priority, with sched_fifo.
     int dds_priority = 0;
   } loop;
 

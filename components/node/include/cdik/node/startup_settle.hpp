@@ -8,7 +8,8 @@
 // the static maps, until every distance keeps its clearance and the arm is at rest. The loop then starts at
 // the constrained equilibrium of the pose the operator is holding, so its first cycles have nothing to undo.
 //
-// Only for the internal state: a measured robot is where it is (the loop's own push-out applies).
+// Only for the internal state started from the IK of the first poses: a measured robot, initial_q and the
+// default posture are where the robot is (the loop's own push-out applies, within the joint limits).
 
 #include <array>
 

@@ -19,7 +19,10 @@ namespace cdik::node {
 
 struct StartState {
   core::SceneVector q;
-  std::string origin;         ///< where q came from, for the log
+  std::string origin;  ///< where q came from, for the log
+  /// q is the IK of the operator's first poses, not where a robot is known to be: the start-up settle may move
+  /// it (startup_settle.hpp); a measured state, initial_q or the default posture stay where they are.
+  bool from_first_pose_ik = false;
   double min_distance = 0.0;  ///< smallest obstacle / self distance at q, m (negative: overlapping)
 };
 
