@@ -401,8 +401,13 @@ def test_node_is_cdik_in_ros_discovery_info(run):
         node = start_node(run, "startup: {first_pose_wait: 0}\n")
         wait_for_text(node, "DDS participant ", 10)
         guid_text = node.output().split("DDS participant ", 1)[1].split()[0]  # "<24 hex prefix>.000001c1"
-        info = peer.discovery_info(lambda sample: any(n.node_name == "cdik" for n in sample.node_entities_info_seq))
-        assert info is not None, "no ros_discovery_info sample naming cdik"
+        # The announcement grows as entities are created (the node's topics, then the parameter server's), as
+        # rmw does it: the sample to check is the one with the parameter server's entities in it.
+        def complete(sample):
+            return any(n.node_name == "cdik" and len(n.writer_gid_seq) >= 8 + 2 for n in sample.node_entities_info_seq)
+
+        info = peer.discovery_info(complete)
+        assert info is not None, "no ros_discovery_info sample naming cdik with the parameter server's writers"
         assert bytes(info.gid.data).hex()[:24] == guid_text.split(".")[0], (bytes(info.gid.data).hex(), guid_text)
         nodes = [(n.node_namespace, n.node_name) for n in info.node_entities_info_seq]
         assert nodes == [("/", "cdik")], nodes
