@@ -308,5 +308,47 @@ TEST(MotionCore, RememberedDistancesNeverHideAContact) {
   EXPECT_GT(compared_contacts, 100);
 }
 
+TEST(MotionCore, RememberedDistancesDoNotChangeTheCommands) {
+  // The same run twice, one workspace remembering distances, the other with its memory voided before every
+  // cycle: the skip is exact, so the contacts, the iterations and the commands are the same at every cycle.
+  const Fixture f = load("bimanual_ur5");
+  Workspace remembering(f.model);
+  Workspace forgetting(f.model);
+  StepInput input;
+  StepOutput with_memory;
+  StepOutput without_memory;
+  input.q = defaultPosture(f.model);
+  input.qd = SceneVector::Zero(f.model.total_dof);
+  sceneMinimumDistance(f.model, remembering, input.q, 0.0);
+  const std::array<Eigen::Isometry3d, 2> start{remembering.kinematics[0].X_ST, remembering.kinematics[1].X_ST};
+  const Eigen::Vector3d centre(0.55, 0.0, -0.10);
+  int active_cycles = 0;
+  long queries_with_memory = 0;
+  long queries_without_memory = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const double phase = 0.5 - 0.5 * std::cos(2.0 * M_PI * k / 500.0);
+    for (std::size_t c = 0; c < 2; ++c) {
+      input.targets[c].valid = true;
+      input.targets[c].X_ST = start[c];
+      input.targets[c].X_ST.translation() += phase * (centre - start[c].translation());
+    }
+    std::fill(forgetting.pair_distance_reference.begin(), forgetting.pair_distance_reference.end(),
+              -std::numeric_limits<double>::infinity());
+    step(f.model, f.scene.config, remembering, input, with_memory);
+    step(f.model, f.scene.config, forgetting, input, without_memory);
+    ASSERT_EQ(remembering.contact_count, forgetting.contact_count) << "cycle " << k;
+    ASSERT_EQ(with_memory.pgs.iterations, without_memory.pgs.iterations) << "cycle " << k;
+    ASSERT_LE((with_memory.q_command - without_memory.q_command).cwiseAbs().maxCoeff(), 1e-12) << "cycle " << k;
+    ASSERT_LE((with_memory.qd_command - without_memory.qd_command).cwiseAbs().maxCoeff(), 1e-12) << "cycle " << k;
+    if (remembering.contact_count > 0) ++active_cycles;
+    queries_with_memory += with_memory.distance_queries;
+    queries_without_memory += without_memory.distance_queries;
+    input.q = with_memory.q_command;
+    input.qd = with_memory.qd_command;
+  }
+  EXPECT_GT(active_cycles, 100) << "the run never brought the arms into contact range";
+  EXPECT_LT(queries_with_memory, queries_without_memory) << "the memory skipped nothing";
+}
+
 }  // namespace
 }  // namespace cdik::core

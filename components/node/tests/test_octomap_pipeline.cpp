@@ -161,6 +161,7 @@ TEST(OctomapPipeline, StaleIsReportedAndTheLoopAppliesOnStale) {
 
 TEST(OctomapPipeline, TheSlabPushesTheToolOutAlongThePath) {
   // The same circumnavigation with and without the map: with it the tool keeps the clearance from the slab.
+  constexpr std::size_t kStartTransientCycles = 60;
   auto run = [](ObstacleProvider* provider, PipelineFixture* f) {
     LoopFixture loop({}, provider);
     const auto& path = ur10eBox().path;
@@ -171,7 +172,9 @@ TEST(OctomapPipeline, TheSlabPushesTheToolOutAlongThePath) {
     for (std::size_t k = 0; k < 700 && k < path.size(); ++k, now += 8'000'000) {
       loop.poseArrives(path[k].X_ST, now);
       loop.loop.runCycle(now, CycleTrigger::kTimer, now);
-      min_distance = std::min(min_distance, loop.snapshot().chains[0].report.min_distance);
+      // The fixture's start (the IK of the first pose) touches the box: its push-out is the first ~0.4 s.
+      if (k >= kStartTransientCycles)
+        min_distance = std::min(min_distance, loop.snapshot().chains[0].report.min_distance);
       max_error = std::max(max_error, loop.snapshot().chains[0].position_error_m);
     }
     return std::make_pair(min_distance, max_error);
@@ -180,8 +183,9 @@ TEST(OctomapPipeline, TheSlabPushesTheToolOutAlongThePath) {
   PipelineFixture f;
   const auto with = run(&f.pipeline, &f);
   const double clearance = ur10eBox().scene.config.clearance;
-  // 2 cm voxels: the slab's faces lie on the grid, so the map is the slab exactly (tolerance: res/2 + 0.5 mm).
-  EXPECT_GE(with.first, clearance - 0.0105);
+  // 2 cm voxels: the slab's faces lie on the grid, so the map is the slab exactly (tolerance: 0.5 mm, as the
+  // paper-figure acceptance allows 0.3 mm on primitives).
+  EXPECT_GE(with.first, clearance - 5e-4);
   EXPECT_GT(with.second, without.second + 0.02) << "the 4 cm slab did not push the tool out";
 }
 
@@ -209,7 +213,7 @@ TEST(OctomapPipeline, StaticMapsOfTheSceneFileLoadAtStartUp) {
   targets[0] = {ur10eBox().path.front().X_ST, true};
   const SettleResult settled =
       settleStartState(model, scene.config, ur10eBox().q_start, targets, view.source, 5e-5, 1250);
-  EXPECT_GE(settled.min_distance, scene.config.clearance - 0.0105);
+  EXPECT_GE(settled.min_distance, scene.config.clearance - 5e-4);
 
   {
     std::ofstream out(dir / "bad.yaml");
