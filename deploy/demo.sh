@@ -63,7 +63,7 @@ print(f"  minimum distance {distance_mm:.2f} mm over the run, from the first cyc
 sys.exit(0 if ok else 1)
 PY
 if [[ $listener_status -ne 0 || $node_status -ne 0 || $distance_ok -ne 0 ]]; then
-  echo "demo: the listener exited with $listener_status, the node with $node_status" >&2
+  echo "demo: the listener exited with $listener_status, the node with $node_status, the distance check with $distance_ok" >&2
   tail -20 "$out_dir/node.log" >&2
   exit 1
 fi
