@@ -72,9 +72,13 @@ def main():
         misses.append((t_b, gap_ms, cause))
 
     log = (out / "node.log").read_text()
-    used = [(int(m.group(1)), float(m.group(2)), float(m.group(3))) for m in
-            re.finditer(r"obstacle map (\d+) in use, (-?[\d.]+) ms after its write \(header.stamp\), (-?[\d.]+) ms",
-                        log)]
+    # The map in use at the loop's first cycle was written while the node was still starting (no loop to use it
+    # yet): it is reported apart, not as the loop's write -> use latency.
+    all_used = [(int(m.group(1)), float(m.group(2)), float(m.group(3))) for m in
+                re.finditer(r"cycle (\d+): obstacle map \d+ in use, (-?[\d.]+) ms after its write \(header.stamp\), "
+                            r"(-?[\d.]+) ms", log)]
+    at_start = [u for u in all_used if u[0] <= 1]
+    used = [u for u in all_used if u[0] > 1]
     maps_text = (out / "maps.txt").read_text()
     written = re.search(r"(\d+) maps of (\d+) bytes written", maps_text)
     write_to_use = [u[1] for u in used]
@@ -103,6 +107,9 @@ def main():
     print(f"  map write -> first cycle using it: p50 {percentile(write_to_use, 0.5):.1f} ms, p99 "
           f"{percentile(write_to_use, 0.99):.1f} ms, max {max(write_to_use) if write_to_use else float('nan'):.1f} ms "
           f"({sum(1 for w in write_to_use if w > 50.0)} over 50 ms)   [target each <= 50]")
+    for cycle, write_ms, _ in at_start:
+        print(f"    (not counted: the map in use at cycle {cycle}, the loop's first, was written {write_ms:.1f} ms before; "
+              f"it arrived during start-up)")
     print(f"  node CPU: {cpu_s:.2f} s over {wall_s:.1f} s = {100.0 * cpu_s / wall_s:.1f} % of one core   "
           f"[target <= 15 %]")
     print(f"  tracking error median {summary['tracking_error_median_mm']:.2f} mm; min distance "
