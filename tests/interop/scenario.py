@@ -69,6 +69,25 @@ SETTLE_TOLERANCE = 0.0015  # m: the median distance after settling is within thi
 # Deadline misses (12 ms without a command) allowed per run for stalls of this shared 2-core host (the node's
 # process tests allow the same); a miss caused by cdik's own compute is never allowed (the node's log says which).
 MAX_MISSES = 3
+# The node's loop and the Python command listener run SCHED_FIFO where this host allows it (root or rtprio), as
+# a teleop deployment runs cdik (README "The loop", deploy/cdik.yaml `loop:`) and its robot driver: on 2 cores shared by the node
+# and five Python processes, plain CFS scheduling alone delays either by 12-24 ms now and then (measured in CI:
+# a 24.6 ms gap, counted twice by Cyclone), which says nothing of cdik. Without the permission both run on
+# SCHED_OTHER and the report says so.
+NODE_LOOP_PRIORITY = 80
+NODE_DDS_PRIORITY = 70
+LISTENER_PRIORITY = 60
+
+
+def realtime_available():
+    """True when this process may start SCHED_FIFO children (probed with chrt, as the tests start them)."""
+    try:
+        return subprocess.run(["chrt", "-f", "1", "true"], capture_output=True).returncode == 0
+    except FileNotFoundError:
+        return False
+
+
+REALTIME = realtime_available()
 
 
 @dataclass
@@ -134,8 +153,10 @@ class Processes:
         self.started.append(process)
         return process
 
-    def python_node(self, name, script, args, host, stdin=False):
-        return self.start(name, [PYTHON, HERE / "nodes" / script, *args], host, stdin)
+    def python_node(self, name, script, args, host, stdin=False, fifo_priority=0):
+        """`fifo_priority` > 0: the whole process (Cyclone's threads too) SCHED_FIFO at it, where allowed."""
+        realtime = ["chrt", "-f", str(fifo_priority)] if fifo_priority > 0 and REALTIME else []
+        return self.start(name, realtime + [PYTHON, HERE / "nodes" / script, *args], host, stdin)
 
     def stop_all(self):
         for process in reversed(self.started):
@@ -189,8 +210,10 @@ def prepare(directory):
 
 def node_config(directory, domain, scene, extra=""):
     path = directory / "cdik.yaml"
+    loop = (f"loop: {{sched_fifo: true, sched_priority: {NODE_LOOP_PRIORITY}, dds_priority: {NODE_DDS_PRIORITY}}}\n"
+            if REALTIME else "")
     path.write_text(f"scene: {scene}\ndds: {{domain_id: {domain}{extra}}}\nlogging: {{level: info}}\n"
-                    "parameters: {clearance: 0.010, obstacle_timeout: 0}\n")
+                    "parameters: {clearance: 0.010, obstacle_timeout: 0}\n" + loop)
     return path
 
 
@@ -231,7 +254,8 @@ def run_scenario(directory, domain, node_host, peer_host, node_profile_extra="",
                          "--summary-json", directory / "listener.json"]
         if urdf_path():
             listener_args += ["--urdf", urdf_path()]
-        listener = procs.python_node("listener", "command_listener.py", listener_args, peer_host)
+        listener = procs.python_node("listener", "command_listener.py", listener_args, peer_host,
+                                     fifo_priority=LISTENER_PRIORITY)
         wait_for(lambda: "first command received" in listener.output(), 30, "the first joint command", [listener])
         operator = procs.python_node("operator", "operator_node.py",
                                      ["--domain", d, "--trajectory", trajectory, "--duration", play_s,
@@ -275,6 +299,7 @@ def check_scenario(result, report, box_scenario=True):
     listener, params, rows = result["listener"], result["parameters"], result["statuses"]
     changes = result["changes"]
     # Commands: 125 Hz, the UR joint names, finite, within the URDF's limits, no deadline miss.
+    report["scheduling (node loop / command listener)"] = "SCHED_FIFO" if REALTIME else "SCHED_OTHER (no permission)"
     report["commands"] = listener["commands"]
     report["rate_hz"] = round(listener["rate_hz"], 3)
     report["requested_deadline_missed (Cyclone)"] = listener["requested_deadline_missed"]

@@ -321,8 +321,14 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   Impl& n = *impl_;
   if (n.started) return true;
   lockMemoryIfConfigured(n.config.loop);
-  n.status->start();
-  n.map_intake->start();
+  {
+    // Both threads use the loop's participant (the status writer, the map readers' takes): at
+    // loop.dds_priority, like Fast DDS's own threads, so that a lock one of them holds is never held
+    // through a preemption by SCHED_OTHER work while the loop's command write waits for it.
+    const ScopedDdsThreadPolicy dds_threads(n.config.loop);
+    n.status->start();
+    n.map_intake->start();
+  }
 
   StartupInputs startup;
   startup.scene = &n.scene;

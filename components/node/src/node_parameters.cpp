@@ -4,6 +4,7 @@
 
 #include <thread>
 
+#include "cdik/node/realtime_setup.hpp"
 #include "cdik/parameters/controller_parameters.hpp"
 #include "cdik/parameters/node_graph_announcer.hpp"
 #include "cdik/parameters/parameter_server.hpp"
@@ -80,6 +81,9 @@ void NodeParameters::start() {
                    impl_->options.await_event_reader.count());
     }
   }
+  // The server's worker writes replies and /parameter_events on the loop's participant: at loop.dds_priority,
+  // like Fast DDS's threads, so that it never holds a participant lock while preempted by SCHED_OTHER work.
+  const ScopedDdsThreadPolicy dds_threads(impl_->node.config().loop);
   impl_->server->start();
 }
 
