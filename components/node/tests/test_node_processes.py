@@ -11,6 +11,7 @@ CDIK_LISTENER_EXE, CDIK_MAP_PUBLISHER_EXE.
 import json
 import os
 import signal
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -40,6 +41,7 @@ TEST_INDEX = {
     "test_octomap_blocking_the_path_changes_the_commands": 8,
     "test_bad_maps_are_rejected_and_the_previous_map_stays": 9,
     "test_stale_map_holds_or_keeps_as_configured": 10,
+    "test_realtime_policies_of_the_threads": 11,
 }
 
 
@@ -47,7 +49,7 @@ def domain_for(name):
     """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
     node's tests own 10..159 (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the
     endpoint test); 160-189 are the parameters component's, 190-229 the interop tests'."""
-    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 11)) % 110
+    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 12)) % 110
 
 
 @pytest.fixture
@@ -362,3 +364,47 @@ def test_stale_map_holds_or_keeps_as_configured(run):
             assert "still avoiding it" in log, log
             assert "obstacle map stale (older than obstacle_timeout) or none yet" not in result["hold_reasons"], \
                 result
+
+
+def fifo_permitted():
+    try:
+        return subprocess.run(["chrt", "-f", "1", "true"], capture_output=True).returncode == 0
+    except FileNotFoundError:
+        return False
+
+
+def thread_policies(pid):
+    """{thread name: [(policy, priority), ...]} of every thread of process `pid`, from /proc and sched_getparam."""
+    policies = {}
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        tid = int(task.name)
+        try:
+            name = (task / "comm").read_text().strip()
+            policy = os.sched_getscheduler(tid)
+            priority = os.sched_getparam(tid).sched_priority
+        except (FileNotFoundError, ProcessLookupError):
+            continue  # a thread that ended meanwhile
+        policies.setdefault(name, []).append((policy, priority))
+    return policies
+
+
+@pytest.mark.skipif(not fifo_permitted(), reason="SCHED_FIFO not permitted here (needs CAP_SYS_NICE or rtprio)")
+def test_realtime_policies_of_the_threads(run):
+    """With loop.sched_fifo and loop.dds_priority, every thread that touches the participant runs SCHED_FIFO: the
+    loop at sched_priority, Fast DDS's threads and cdik's status, map-intake and parameter threads at
+    dds_priority (a SCHED_OTHER writer preempted while holding a participant lock would stall the loop's command
+    write: measured in CI as 24 ms gaps); the map worker's heavy decoding stays SCHED_OTHER."""
+    config = write_config(run.dir, run.domain, "loop: {sched_fifo: true, sched_priority: 80, dds_priority: 70}\n"
+                                               "startup: {first_pose_wait: 0}\n")
+    node = run("node", [NODE, "--config", config])
+    wait_for_text(node, "running; SIGINT or SIGTERM stops", 30)
+    policies = thread_policies(node.popen.pid)
+    fifo = os.SCHED_FIFO
+    assert policies.get("cdik-loop") == [(fifo, 80)], policies
+    for name in ("cdik-status", "cdik-map-intake", "cdik-params"):
+        assert policies.get(name) == [(fifo, 70)], (name, policies)
+    # Fast DDS's own threads (unnamed: the executable's name): receive, event and discovery threads.
+    assert sum(1 for p in policies.get("cdik_node", []) if p == (fifo, 70)) >= 4, policies
+    assert all(policy != fifo for policy, _ in policies.get("cdik-map-worker", [])), policies
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()

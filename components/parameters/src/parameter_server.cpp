@@ -1,5 +1,6 @@
 #include "cdik/parameters/parameter_server.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -113,7 +114,10 @@ struct ParameterServer::Impl {
     rcl_interfaces::msg::dds_::ParameterEvent_ event = startupEvent(fqn, store.values());
     if (!event_writer->write(&event)) spdlog::error("{}: writing the start-up parameter event failed", fqn);
     spdlog::info("{}: serving {} parameters", fqn, store.declarations().size());
-    worker = std::thread([this] { run(); });
+    worker = std::thread([this] {
+      pthread_setname_np(pthread_self(), "cdik-params");  // ps -L, top -H, the node's thread-policy test
+      run();
+    });
   }
 
   void stop() {
