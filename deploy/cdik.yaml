@@ -48,6 +48,9 @@ loop:
   cpu: -1              # pin the loop thread to this CPU, -1..1023 (-1: no pinning)
   mlockall: false      # lock all pages (fails loudly without CAP_IPC_LOCK / memlock limit)
   dds_priority: 0      # 1..99: Fast DDS's threads (pose callbacks) SCHED_FIFO at this priority; 0: SCHED_OTHER
+  busy_wait: 0.0      # s, [0, 0.002]: busy-poll this long before each expected wake-up (timer: the schedule;
+                       # pose: one period after the last pose, until this long after) instead of sleeping:
+                       # lower latency (README "Latency"), up to 2 x this of CPU per period; 0: sleep
 
 state:
   source: internal     # internal: integrate the commands (simulation, position-controlled robots);

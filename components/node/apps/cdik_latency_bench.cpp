@@ -299,6 +299,8 @@ int main(int argc, char** argv) {
   std::string node_timing_csv;
   std::string path_kind = "free";
   bool node_realtime = false;
+  double node_busy_wait = 0.0;
+  int node_loop_cpu = -1;
   app.add_option("--role", role, "internal: 'echo' runs the ping-pong echo")->check(CLI::IsMember({"bench", "echo"}));
   app.add_option("--node-exe", node_exe, "the cdik_node executable");
   app.add_option("--seconds", seconds, "measured seconds (both streams)")->check(CLI::Range(1.0, 3600.0));
@@ -310,6 +312,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"free", "circumnavigation"}));
   app.add_flag("--node-realtime", node_realtime,
                "run the node's loop SCHED_FIFO 80 and its DDS threads SCHED_FIFO 70, with mlockall");
+  app.add_option("--node-busy-wait", node_busy_wait,
+                 "the node's loop.busy_wait, s: busy-poll this long around each pose's due time instead of sleeping")
+      ->check(CLI::Range(0.0, 0.002));
+  app.add_option("--node-loop-cpu", node_loop_cpu, "the node's loop.cpu (pin the loop thread; -1: no pinning)")
+      ->check(CLI::Range(-1, 1023));
   app.add_option("--node-timing-csv", node_timing_csv, "the node's per-cycle timing log (logging.timing_csv)");
   std::string node_yaml;
   app.add_option("--node-yaml", node_yaml, "more node config YAML (top-level sections, e.g. 'status: {rate: 5}')");
@@ -331,7 +338,8 @@ int main(int argc, char** argv) {
            << "dds: {domain_id: " << dds.domain_id << ", participant_profile: " << dds.participant_profile
            << ", qos_file: " << qos_file << "}\n"
            << "loop: {trigger: pose"
-           << (node_realtime ? ", sched_fifo: true, sched_priority: 80, dds_priority: 70, mlockall: true" : "") << "}\n"
+           << (node_realtime ? ", sched_fifo: true, sched_priority: 80, dds_priority: 70, mlockall: true" : "")
+           << ", busy_wait: " << node_busy_wait << ", cpu: " << node_loop_cpu << "}\n"
            << "command: {stamp: target}\n"
            << "logging: {level: warn, timing_csv: '" << node_timing_csv << "'}\n"
            << node_yaml << "\n";
@@ -435,9 +443,11 @@ int main(int argc, char** argv) {
       const Figures node_figures = figuresOf(through_node.latencies());
       const bool p50_ok = node_figures.p50 <= floor_figures.p50 + 150.0;
       const bool p99_ok = node_figures.p99 <= floor_figures.p99 + 150.0;
-      std::printf("cdik-latency-bench: %ld samples per stream at %.0f Hz, path %s, participant profile %s (%s)%s\n",
-                  ticks, rate, path_kind.c_str(), dds.participant_profile.c_str(), qos_file.c_str(),
-                  node_realtime ? ", node loop SCHED_FIFO" : "");
+      std::printf(
+          "cdik-latency-bench: %ld samples per stream at %.0f Hz, path %s, participant profile %s (%s)%s, node "
+          "loop.busy_wait %.0f us, loop.cpu %d\n",
+          ticks, rate, path_kind.c_str(), dds.participant_profile.c_str(), qos_file.c_str(),
+          node_realtime ? ", node loop SCHED_FIFO" : "", node_busy_wait * 1e6, node_loop_cpu);
       std::printf("  floor  ping-pong round trip      p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%zu, %zu lost)\n",
                   floor_figures.p50, floor_figures.p99, floor_figures.max, floor_figures.count, floor.lost());
       std::printf("  node   pose -> joint command     p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%zu, %zu lost)\n",
@@ -453,6 +463,8 @@ int main(int argc, char** argv) {
         json.text("participant_profile", dds.participant_profile);
         json.text("path", path_kind);
         json.boolean("node_realtime", node_realtime);
+        json.number("node_busy_wait_s", node_busy_wait);
+        json.integer("node_loop_cpu", node_loop_cpu);
         json.integer("samples", ticks);
         json.number("floor_p50_us", floor_figures.p50);
         json.number("floor_p99_us", floor_figures.p99);

@@ -17,6 +17,17 @@ void sleepUntil(std::int64_t deadline_ns) noexcept {
   }
 }
 
+/// loop.busy_wait: sleeps to `busy_wait_ns` before `deadline_ns`, then busy-polls the clock to it, so that the
+/// cycle starts on a CPU that was not idle.
+void waitUntilTime(std::int64_t deadline_ns, std::int64_t busy_wait_ns) noexcept {
+  if (busy_wait_ns <= 0) {
+    sleepUntil(deadline_ns);
+    return;
+  }
+  sleepUntil(deadline_ns - busy_wait_ns);
+  while (monotonicNs() < deadline_ns) cpuRelax();
+}
+
 std::int64_t threadCpuNs() noexcept {
   timespec now{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &now);
@@ -98,9 +109,10 @@ void ControlLoop::run(const std::atomic<bool>& stop) noexcept {
 }
 
 void ControlLoop::runTimer(const std::atomic<bool>& stop) noexcept {
+  const std::int64_t busy_wait_ns = secondsToNs(settings_.busy_wait_s);
   std::int64_t scheduled = monotonicNs();
   while (!stop.load(std::memory_order_acquire)) {
-    sleepUntil(scheduled);
+    waitUntilTime(scheduled, busy_wait_ns);
     const std::int64_t start = monotonicNs();
     runCycle(start, CycleTrigger::kTimer, scheduled);
     const std::int64_t end = monotonicNs();
@@ -118,12 +130,24 @@ void ControlLoop::runTimer(const std::atomic<bool>& stop) noexcept {
 
 void ControlLoop::runPoseTriggered(const std::atomic<bool>& stop) noexcept {
   const std::int64_t allowance_ns = secondsToNs(settings_.deadline_allowance_s);
+  const std::int64_t busy_wait_ns = secondsToNs(settings_.busy_wait_s);
   std::uint32_t seen = inputs_.wakeup.sequence();
   std::int64_t last_start = monotonicNs();
+  std::int64_t last_pose_start = -1;  // start of the last pose-triggered cycle: the next pose is due a period later
   bool watchdog_running = false;  // no pose since the last watchdog cycle: keep the period until one arrives
   while (!stop.load(std::memory_order_acquire)) {
     const std::int64_t deadline = last_start + period_ns_ + (watchdog_running ? 0 : allowance_ns);
-    const bool woken = inputs_.wakeup.waitUntil(seen, deadline);
+    bool woken = false;
+    if (busy_wait_ns > 0 && last_pose_start >= 0) {
+      // loop.busy_wait: sleep, busy-poll around the due time, sleep again. A pose that is not regular (its due
+      // time already past) gets no busy-polling at all.
+      const std::int64_t due = last_pose_start + period_ns_;
+      woken = inputs_.wakeup.waitUntil(seen, std::min(due - busy_wait_ns, deadline)) ||
+              inputs_.wakeup.spinUntil(seen, std::min(due + busy_wait_ns, deadline)) ||
+              inputs_.wakeup.waitUntil(seen, deadline);
+    } else {
+      woken = inputs_.wakeup.waitUntil(seen, deadline);
+    }
     seen = inputs_.wakeup.sequence();
     if (stop.load(std::memory_order_acquire)) break;
     std::int64_t start = monotonicNs();
@@ -139,6 +163,7 @@ void ControlLoop::runPoseTriggered(const std::atomic<bool>& stop) noexcept {
     const std::int64_t end = monotonicNs();
     if (end - start > period_ns_) noteOverrun(start, end, woken ? start : deadline);
     last_start = start;
+    if (woken) last_pose_start = start;
     watchdog_running = !woken;
   }
 }

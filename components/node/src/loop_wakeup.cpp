@@ -44,4 +44,12 @@ bool LoopWakeup::waitUntil(std::uint32_t seen, std::int64_t deadline_ns) noexcep
   }
 }
 
+bool LoopWakeup::spinUntil(std::uint32_t seen, std::int64_t deadline_ns) const noexcept {
+  for (;;) {
+    if (word_.load(std::memory_order_acquire) != seen) return true;
+    if (monotonicNs() >= deadline_ns) return false;
+    cpuRelax();
+  }
+}
+
 }  // namespace cdik::node

@@ -305,9 +305,9 @@ CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
   }
   std::string names;
   for (const std::string& name : n.joint_names) names += (names.empty() ? "" : " ") + name;
-  spdlog::info("scene {}: {} chain(s), {} joints [{}], loop {} at {:.0f} Hz, state {}", n.scene.source,
-               n.model.chains.size(), n.model.total_dof, names, toString(n.config.loop.trigger), n.controller.loop_rate,
-               toString(n.config.state.source));
+  spdlog::info("scene {}: {} chain(s), {} joints [{}], loop {} at {:.0f} Hz (busy_wait {:.0f} us), state {}",
+               n.scene.source, n.model.chains.size(), n.model.total_dof, names, toString(n.config.loop.trigger),
+               n.controller.loop_rate, n.config.loop.busy_wait * 1e6, toString(n.config.state.source));
 }
 
 CdikNode::~CdikNode() {
@@ -359,6 +359,7 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   settings.on_stale = n.config.obstacles.on_stale;
   settings.command_stamp = n.config.command.stamp;
   settings.deadline_allowance_s = n.config.qos.deadline_allowance;
+  settings.busy_wait_s = n.config.loop.busy_wait;
   n.loop =
       std::make_unique<ControlLoop>(n.model, settings, *n.mailbox, n.inputs, *n.obstacles, *n.command_sink, start.q);
   n.status->attachLoop(n.loop.get());

@@ -245,7 +245,7 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   config.qos.deadline_allowance = qos.number("deadline_allowance", config.qos.deadline_allowance, 0.0, 0.1, true, "s");
 
   const Section loop =
-      root.child("loop", {"trigger", "sched_fifo", "sched_priority", "cpu", "mlockall", "dds_priority"});
+      root.child("loop", {"trigger", "sched_fifo", "sched_priority", "cpu", "mlockall", "dds_priority", "busy_wait"});
   config.loop.trigger = loop.choice<LoopTrigger>("trigger", config.loop.trigger,
                                                  {{"timer", LoopTrigger::kTimer}, {"pose", LoopTrigger::kPose}});
   config.loop.sched_fifo = loop.boolean("sched_fifo", config.loop.sched_fifo);
@@ -255,6 +255,7 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   // FIFO DDS threads at or above the loop's priority (or beside a SCHED_OTHER loop) would preempt the loop.
   config.loop.dds_priority = loop.integer("dds_priority", config.loop.dds_priority, 0,
                                           config.loop.sched_fifo ? config.loop.sched_priority - 1 : 0);
+  config.loop.busy_wait = loop.number("busy_wait", config.loop.busy_wait, 0.0, 0.002, false, "s");
 
   const Section state = root.child("state", {"source", "timeout"});
   config.state.source =

@@ -41,7 +41,8 @@ set(cdik_node_process_cases
   test_octomap_blocking_the_path_changes_the_commands
   test_bad_maps_are_rejected_and_the_previous_map_stays
   test_stale_map_holds_or_keeps_as_configured
-  test_realtime_policies_of_the_threads)
+  test_realtime_policies_of_the_threads
+  test_busy_wait_keeps_both_triggers_running)
 foreach(case IN LISTS cdik_node_process_cases)
   add_test(NAME cdik_node_process.${case}
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"

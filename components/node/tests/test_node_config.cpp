@@ -62,7 +62,7 @@ topics:
   target_pose: /teleop/{chain}/pose
   chains: {left: {target_pose: /left_hand}}
   octomap_full_enabled: true
-loop: {trigger: pose, sched_fifo: true, sched_priority: 90, cpu: 1, mlockall: true}
+loop: {trigger: pose, sched_fifo: true, sched_priority: 90, cpu: 1, mlockall: true, busy_wait: 0.0003}
 state: {source: joint_states, timeout: 0.05}
 startup: {joint_states_wait: 1.5, ik_first_pose: false, first_pose_wait: 0}
 input: {max_pose_age: 0, quaternion_tolerance: 0.01}
@@ -82,6 +82,7 @@ parameters: {clearance: 0.02, pgs_max_iterations: 50}
   EXPECT_TRUE(config.topics.octomap_full_enabled);
   EXPECT_EQ(config.loop.trigger, LoopTrigger::kPose);
   EXPECT_EQ(config.loop.sched_priority, 90);
+  EXPECT_DOUBLE_EQ(config.loop.busy_wait, 0.0003);
   EXPECT_EQ(config.state.source, StateSource::kJointStates);
   EXPECT_FALSE(config.startup.ik_first_pose);
   EXPECT_EQ(config.command.joint_name_prefix, JointNamePrefix::kChain);
@@ -114,6 +115,7 @@ TEST(NodeConfig, NumbersNameTheValueAndTheRange) {
   expectError("loop: {sched_priority: 0}\n", {"loop.sched_priority", "1..99"});
   expectError("loop: {sched_fifo: true, sched_priority: 80, dds_priority: 80}\n", {"loop.dds_priority", "80", "0..79"});
   expectError("loop: {dds_priority: 70}\n", {"loop.dds_priority", "70", "0..0"});
+  expectError("loop: {busy_wait: 0.01}\n", {"loop.busy_wait", "0.01", "[0, 0.002] s"});
   expectError("input: {max_pose_age: -1}\n", {"input.max_pose_age", "-1", "[0, 3600] s"});
   expectError("state: {timeout: fast}\n", {"state.timeout", "'fast'", "not a finite number"});
   expectError("dds: {domain_id: 1.5}\n", {"dds.domain_id", "'1.5'", "not an integer"});

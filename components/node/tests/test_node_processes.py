@@ -42,6 +42,7 @@ TEST_INDEX = {
     "test_bad_maps_are_rejected_and_the_previous_map_stays": 9,
     "test_stale_map_holds_or_keeps_as_configured": 10,
     "test_realtime_policies_of_the_threads": 11,
+    "test_busy_wait_keeps_both_triggers_running": 12,
 }
 
 
@@ -49,7 +50,7 @@ def domain_for(name):
     """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
     node's tests own 10..159 (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the
     endpoint test); 160-189 are the parameters component's, 190-229 the interop tests'."""
-    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 12)) % 110
+    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 13)) % 110
 
 
 @pytest.fixture
@@ -101,6 +102,25 @@ def test_pose_trigger_follows_the_poses(run):
     assert 123.0 <= result["rate_hz"] <= 127.0, result
     assert "TRACKING" in result["states"], result
     assert "loop pose" in node.output()
+
+
+def test_busy_wait_keeps_both_triggers_running(run):
+    """loop.busy_wait (busy-polling before each expected wake-up) changes when the loop waits, not what it does:
+    pose-triggered and timer-driven, the commands come at the operator's / the loop's 125 Hz while tracking."""
+    for trigger in ("pose", "timer"):
+        config = write_config(run.dir, run.domain, f"loop: {{trigger: {trigger}, busy_wait: 0.0005}}\n")
+        node = run(f"node_{trigger}", [NODE, "--config", config])
+        listener, summary = listener_summary(run, f"listener_{trigger}", "--duration", "3")
+        operator = run(f"operator_{trigger}", [OPERATOR, "--domain", run.domain, "--duration", "5"])
+        finish(listener)
+        finish(operator)
+        node.signal(signal.SIGTERM)
+        assert node.wait(15) == 0, node.output()
+        result = load(summary)
+        assert 123.0 <= result["rate_hz"] <= 127.0, (trigger, result)
+        assert "TRACKING" in result["states"], (trigger, result)
+        assert result["gaps_over_deadline"] <= 3, (trigger, result)
+        assert f"loop {trigger}" in node.output()
 
 
 def test_hold_on_missed_deadline_and_resume(run):

@@ -1,6 +1,7 @@
 // The lock-free handoffs between threads: latest-value slots, the event ring, the loop wake-up, the
 // latency histogram.
 #include <gtest/gtest.h>
+#include <time.h>
 
 #include <atomic>
 #include <chrono>
@@ -157,6 +158,34 @@ TEST(LoopWakeup, NotifyWakesTheWaiterEarly) {
   const std::uint32_t before = wakeup.sequence();
   wakeup.notify();
   EXPECT_TRUE(wakeup.waitUntil(before, monotonicNs() + secondsToNs(5.0)));
+}
+
+TEST(LoopWakeup, SpinUntilBusyPollsToTheDeadlineOrANotification) {
+  LoopWakeup wakeup;
+  // To the deadline, on the CPU: the thread's CPU time is most of the wall time (a sleeping wait has ~0).
+  timespec cpu_before{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu_before);
+  const std::int64_t start = monotonicNs();
+  const std::int64_t deadline = start + secondsToNs(0.02);
+  EXPECT_FALSE(wakeup.spinUntil(wakeup.sequence(), deadline));
+  const std::int64_t end = monotonicNs();
+  timespec cpu_after{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu_after);
+  const double cpu_s = static_cast<double>(cpu_after.tv_sec - cpu_before.tv_sec) +
+                       1e-9 * static_cast<double>(cpu_after.tv_nsec - cpu_before.tv_nsec);
+  EXPECT_GE(end, deadline);
+  EXPECT_GT(cpu_s, 0.2 * nsToSeconds(end - start));  // generous: another process may share the core
+  // A notification from another thread ends it early; one before it started is not lost.
+  const std::uint32_t seen = wakeup.sequence();
+  std::thread notifier([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    wakeup.notify();
+  });
+  EXPECT_TRUE(wakeup.spinUntil(seen, monotonicNs() + secondsToNs(5.0)));
+  notifier.join();
+  const std::uint32_t before = wakeup.sequence();
+  wakeup.notify();
+  EXPECT_TRUE(wakeup.spinUntil(before, monotonicNs() + secondsToNs(5.0)));
 }
 
 TEST(LatencyHistogram, PercentilesFromBuckets) {

@@ -98,6 +98,12 @@ struct NodeConfig {
     /// created SCHED_FIFO at this priority, so an arriving pose reaches a SCHED_FIFO loop without waiting for
     /// a CPU behind other processes; 0: they run SCHED_OTHER. Allowed only below sched_priority, with sched_fifo.
     int dds_priority = 0;
+    /// s, [0, 0.002]: instead of sleeping to the next expected wake-up (timer: the schedule; pose: one period
+    /// after the last pose), sleep to this long before it and busy-poll from there (pose: until this long
+    /// after it, then sleep again). An idle CPU's wake-up makes the next cycle 2-3x slower on a VM (step()
+    /// and write() run cache- and frequency-cold); this trades up to 2 x busy_wait of CPU per period for
+    /// that. 0: always sleep. Do not pin Fast DDS's threads to the loop's CPU with it (they deliver the pose).
+    double busy_wait = 0.0;
   } loop;
 
   struct State {
