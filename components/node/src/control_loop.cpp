@@ -134,7 +134,7 @@ void ControlLoop::runPoseTriggered(const std::atomic<bool>& stop) noexcept {
   std::uint32_t seen = inputs_.wakeup.sequence();
   std::int64_t last_start = monotonicNs();
   std::int64_t last_pose_start = -1;  // start of the last pose-triggered cycle: the next pose is due a period later
-  bool watchdog_running = false;  // no pose since the last watchdog cycle: keep the period until one arrives
+  bool watchdog_running = false;      // no pose since the last watchdog cycle: keep the period until one arrives
   while (!stop.load(std::memory_order_acquire)) {
     const std::int64_t deadline = last_start + period_ns_ + (watchdog_running ? 0 : allowance_ns);
     bool woken = false;

@@ -163,7 +163,7 @@ class ControlLoop {
     CommandStamp command_stamp = CommandStamp::kCycle;
     double deadline_allowance_s = 0.004;     ///< the pose watchdog fires one period + this after the last cycle
     double late_wakeup_threshold_s = 0.001;  ///< a wake-up later than this is logged as a host stall
-    double busy_wait_s = 0.0;  ///< busy-poll this long before each expected wake-up (loop.busy_wait)
+    double busy_wait_s = 0.0;                ///< busy-poll this long before each expected wake-up (loop.busy_wait)
   };
 
   ControlLoop(const core::SceneModel& model, const Settings& settings, ConfigMailbox& config, LoopInputs& inputs,
