@@ -48,7 +48,7 @@ struct NodeParameters::Impl {
   // when all agree does `pending` change, so it always equals what the loop runs or is about to run.
   params::SetOutcome apply(const std::vector<params::NamedValue>& batch) {
     core::ControllerConfig next = pending;
-    const params::SetOutcome outcome = params::applyToControllerConfig(next, batch);
+    params::SetOutcome outcome = params::applyToControllerConfig(next, batch);
     if (!outcome.successful) return outcome;
     const std::string why = node.requestConfig(next);
     if (!why.empty()) return params::SetOutcome::rejected(why);
