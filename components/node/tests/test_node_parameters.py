@@ -242,6 +242,11 @@ def test_every_rejection_keeps_the_old_value_and_reaches_the_status(run):
                             start=begin)
         assert status.lines[index]["parameter_change"] == 0, "a rejected set reached the loop"
         wait_for_text(node, f"rejected parameter {name} ({source}): ", 10)
+    # Each refusal is logged once: by the node's rejection reporter, not a second time by the parameter server.
+    log = node.output().splitlines()
+    for arguments, name, source, fragment in cases:
+        lines = [line for line in log if "rejected" in line and f"{name} ({source})" in line and fragment in line]
+        assert len(lines) == 1, (arguments, lines)
 
     # Atomic means all or nothing: clearance (valid on its own) did not change either.
     code, output = cdik_param(run, "get", "clearance", "horizon", "loop_rate", "hold_timeout")

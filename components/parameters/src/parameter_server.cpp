@@ -203,8 +203,13 @@ struct ParameterServer::Impl {
   }
 
   void rejected(const ParameterRejection& rejection) {
+    // An owner that takes rejections reports them itself (the node: status topic and its throttled log), so the
+    // log shows each once; without one the server is the only place that says it.
+    if (callbacks.on_rejected) {
+      callbacks.on_rejected(rejection);
+      return;
+    }
     spdlog::warn("{}: rejected {} ({}): {}", fqn, rejection.name, updateSourceName(rejection.source), rejection.reason);
-    if (callbacks.on_rejected) callbacks.on_rejected(rejection);
   }
 
   SetParametersService::Response answerSet(const SetParametersService::Request& request) {

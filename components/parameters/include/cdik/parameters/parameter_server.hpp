@@ -46,7 +46,8 @@ struct ParameterRejection {
 struct ParameterServerCallbacks {
   /// Required. Validates a batch the table has accepted and applies all of it, or refuses all of it.
   ApplyBatch apply;
-  /// Optional: every refused parameter (by the table or by apply), e.g. for the node's status topic.
+  /// Optional: every refused parameter (by the table or by apply), e.g. for the node's status topic. When set,
+  /// the callback reports it (the server logs a refusal only without one, so that it is logged once).
   std::function<void(const ParameterRejection&)> on_rejected;
   /// Optional: every accepted batch, after the stored values changed.
   std::function<void(const std::vector<NamedValue>&, UpdateSource)> on_changed;
