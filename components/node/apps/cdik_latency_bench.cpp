@@ -469,10 +469,12 @@ int main(int argc, char** argv) {
         json.number("floor_p50_us", floor_figures.p50);
         json.number("floor_p99_us", floor_figures.p99);
         json.number("floor_max_us", floor_figures.max);
+        json.integer("floor_count", static_cast<long long>(floor_figures.count));
         json.integer("floor_lost", static_cast<long long>(floor.lost()));
         json.number("node_p50_us", node_figures.p50);
         json.number("node_p99_us", node_figures.p99);
         json.number("node_max_us", node_figures.max);
+        json.integer("node_count", static_cast<long long>(node_figures.count));
         json.integer("node_lost", static_cast<long long>(through_node.lost()));
         json.number("node_cpu_percent", node_cpu);
         json.integer("udp_datagrams", udp_sent);

@@ -24,6 +24,12 @@ add_test(NAME cdik_node_qos_xsd
   COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_qos_xsd.sh" "${CDIK_SHARED_DIR}" "${PROJECT_SOURCE_DIR}/qos")
 set_tests_properties(cdik_node_qos_xsd PROPERTIES SKIP_RETURN_CODE 77 LABELS "unit")
 
+# cdik-latency-bench runs (1 s, loop.busy_wait on) and measures both streams; its figures are deploy/bench.sh's.
+add_test(NAME cdik_node_latency_bench_smoke
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/latency_bench_smoke.sh" "$<TARGET_FILE:cdik-latency-bench>"
+          "${CMAKE_CURRENT_BINARY_DIR}/latency_bench_smoke")
+set_tests_properties(cdik_node_latency_bench_smoke PROPERTIES TIMEOUT 120 LABELS "integration;node")
+
 # Test and benchmark helper: publishes real (or spoiled) OctoMaps.
 add_executable(cdik_node_test_map_publisher map_publisher.cpp ../apps/app_support.cpp)
 cdik_strict_warnings(cdik_node_test_map_publisher)

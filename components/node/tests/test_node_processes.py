@@ -49,7 +49,8 @@ TEST_INDEX = {
 def domain_for(name):
     """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
     node's tests own 10..159 (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the
-    endpoint test); 160-189 are the parameters component's, 190-229 the interop tests'."""
+    endpoint test); 160-189 are the parameters component's, 190-229 the interop tests', 9 the latency bench's
+    smoke test."""
     return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 13)) % 110
 
 
