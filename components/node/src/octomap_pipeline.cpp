@@ -83,10 +83,7 @@ ObstacleAcceptance OctomapPipeline::submit(ObstacleMapSample&& sample) {
   message.data = std::move(sample.data);
   message.received = steadyAt(sample.received_ns);
   message.stamp_ns = sample.stamp_ns;
-  {
-    std::lock_guard<std::mutex> lock(topic_mutex_);
-    if (last_topic_ != sample.topic) last_topic_ = sample.topic;
-  }
+  message.source = std::move(sample.topic);
   ingestor_->submit(std::move(message));
   return {true, ""};
 }
@@ -109,14 +106,11 @@ void OctomapPipeline::onEvent(const obstacles::IngestEvent& event) {
                   event.stats.payload_bytes, event.stats.occupied_leaves, event.stats.boxes, event.stats.total_ms);
     return;
   }
-  std::string topic;
-  {
-    std::lock_guard<std::mutex> lock(topic_mutex_);
-    topic = last_topic_;
-  }
   if (rejections_ != nullptr) {
-    rejections_->reportRejection(topic, event.reason + " (" + std::to_string(event.stats.payload_bytes) +
-                                            "-byte map; the previous map stays in use)");
+    // The topic of the refused map itself (with /octomap_binary and /octomap_full both on, not the newest one).
+    rejections_->reportRejection(
+        event.source.empty() ? std::string("octomap") : event.source,
+        event.reason + " (" + std::to_string(event.stats.payload_bytes) + "-byte map; the previous map stays in use)");
   }
 }
 

@@ -41,9 +41,10 @@ class RecordingReporter final : public RejectionReporter {
 const Eigen::Vector3d kSlabMin(0.06, -0.68, -0.10);
 const Eigen::Vector3d kSlabMax(0.24, -0.64, 0.02);
 
-ObstacleMapSample sampleOf(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns) {
+ObstacleMapSample sampleOf(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns,
+                           const std::string& topic) {
   ObstacleMapSample sample;
-  sample.topic = "/octomap_binary";
+  sample.topic = topic;
   sample.frame_id = message.frame_id;
   sample.stamp_ns = stamp_ns;
   sample.received_ns = received_ns;
@@ -65,8 +66,9 @@ struct PipelineFixture {
   OctomapPipeline pipeline{ObstaclePipelineContext{&ur10eBox().scene, &ur10eBox().model, &reporter}, {}};
 
   /// Submits and waits until the worker has handled it.
-  void submit(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns = 0) {
-    pipeline.submit(sampleOf(message, received_ns, stamp_ns));
+  void submit(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns = 0,
+              const std::string& topic = "/octomap_binary") {
+    pipeline.submit(sampleOf(message, received_ns, stamp_ns, topic));
     ASSERT_TRUE(pipeline.ingestor().waitUntilIdle(std::chrono::seconds(10)));
   }
 };
@@ -98,7 +100,7 @@ TEST(OctomapPipeline, BadMapsAreReportedWithTheirReasonAndThePreviousMapStays) {
   f.submit(truncated, t0 + 200'000'000);
   obstacles::OctomapMessage wrong_id = slabMessage();
   wrong_id.id = "OcTreeStamped";
-  f.submit(wrong_id, t0 + 300'000'000);
+  f.submit(wrong_id, t0 + 300'000'000, 0, "/octomap_full");
 
   const ObstacleView view = f.pipeline.acquire(t0 + 400'000'000, 1.0);
   EXPECT_EQ(view.version, 1u) << "a refused map replaced the map in use";
@@ -108,6 +110,7 @@ TEST(OctomapPipeline, BadMapsAreReportedWithTheirReasonAndThePreviousMapStays) {
   EXPECT_NE(seen[0].find("/octomap_binary: frame 'odom' is not a frame of the scene"), std::string::npos) << seen[0];
   EXPECT_NE(seen[1].find("ends before the tree is complete"), std::string::npos) << seen[1];
   EXPECT_NE(seen[2].find("OcTreeStamped"), std::string::npos) << seen[2];
+  EXPECT_EQ(seen[2].rfind("/octomap_full: ", 0), 0u) << "reported under another topic than its own: " << seen[2];
   for (const std::string& text : seen) EXPECT_NE(text.find("the previous map stays in use"), std::string::npos);
   EXPECT_EQ(f.pipeline.ingestor().status().rejected, 3u);
 }

@@ -109,6 +109,7 @@ void ObstacleIngestor::run() {
     MapBuildResult built = buildObstacleMap(message, options_.build, context_);
     IngestEvent event;
     event.stats = built.stats;
+    event.source = std::move(message.source);
     ObstacleSnapshot* superseded = nullptr;
     if (built.field) {
       std::vector<MapLayer> layers = static_layers_;

@@ -70,10 +70,13 @@ TEST(ObstacleIngestor, RejectedMapsLeaveThePreviousInForce) {
     events.push_back(event);
   };
   ObstacleIngestor ingestor(worldContext(), options);
-  ingestor.submit(blockAt({0.5, 0.0, 0.0}, 0.2));
+  OctomapMessage good = blockAt({0.5, 0.0, 0.0}, 0.2);
+  good.source = "/octomap_binary";
+  ingestor.submit(std::move(good));
   ASSERT_TRUE(ingestor.waitUntilIdle(std::chrono::seconds(5)));
   OctomapMessage bad = blockAt({-0.5, 0.0, 0.0}, 0.2);
   bad.data.pop_back();
+  bad.source = "/octomap_full";
   ingestor.submit(std::move(bad));
   ASSERT_TRUE(ingestor.waitUntilIdle(std::chrono::seconds(5)));
   OctomapMessage elsewhere = blockAt({-0.5, 0.0, 0.0}, 0.2);
@@ -92,6 +95,10 @@ TEST(ObstacleIngestor, RejectedMapsLeaveThePreviousInForce) {
   ASSERT_EQ(events.size(), 3u);
   EXPECT_TRUE(events[0].accepted);
   EXPECT_NE(events[1].reason.find("ends before the tree is complete"), std::string::npos);
+  // Each event names its own message's source (the node reports a refusal under the topic it came on).
+  EXPECT_EQ(events[0].source, "/octomap_binary");
+  EXPECT_EQ(events[1].source, "/octomap_full");
+  EXPECT_EQ(events[2].source, "");
 }
 
 TEST(ObstacleIngestor, StaleMapsAreFlaggedAndHeldByPolicy) {

@@ -15,7 +15,6 @@
 
 #include <cstddef>
 #include <memory>
-#include <mutex>
 #include <string>
 
 #include "cdik/node/obstacle_seam.hpp"
@@ -47,8 +46,6 @@ class OctomapPipeline final : public ObstaclePipeline {
 
   RejectionReporter* rejections_;
   std::size_t static_maps_ = 0;
-  std::mutex topic_mutex_;  // intake thread writes, worker reads; never the loop
-  std::string last_topic_ = "/octomap_binary";
   std::unique_ptr<obstacles::ObstacleIngestor> ingestor_;
 };
 

@@ -38,6 +38,7 @@ struct IngestEvent {
   bool accepted = false;
   std::uint64_t sequence = 0;  ///< accepted maps: their sequence number (1, 2, ...)
   std::string reason;          ///< rejected maps: why
+  std::string source;          ///< the message's OctomapMessage::source
   MapBuildStats stats;
 };
 

@@ -28,6 +28,9 @@ struct OctomapMessage {
   /// header.stamp (CLOCK_REALTIME ns; 0: unknown): when the publisher wrote it. Carried to the snapshot so the
   /// node can report how long a map took from its write to the loop's first cycle using it.
   std::int64_t stamp_ns = 0;
+  /// Who sent it (the node: the DDS topic), for diagnostics only: carried unchanged to the IngestEvent, so a
+  /// refusal names the input it came from when several feed one ingestor.
+  std::string source;
 };
 
 }  // namespace cdik::obstacles
