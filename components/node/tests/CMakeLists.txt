@@ -35,7 +35,26 @@ add_executable(cdik_node_test_map_publisher map_publisher.cpp ../apps/app_suppor
 cdik_strict_warnings(cdik_node_test_map_publisher)
 target_link_libraries(cdik_node_test_map_publisher PRIVATE cdik_node_lib octomap octomath CLI11::CLI11)
 
-set(cdik_node_process_cases
+# One ctest per pytest case of FILE: NAME_PREFIX.<case>, run from the project's venv by run_pytest.sh (exit 77:
+# skipped); ENV adds to the environment every case gets (the executables under test, the source folder).
+function(cdik_node_pytest_cases name_prefix file timeout labels env)
+  foreach(case IN LISTS ARGN)
+    add_test(NAME ${name_prefix}.${case}
+      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${file}"
+              "${case}")
+    set_tests_properties(${name_prefix}.${case} PROPERTIES
+      SKIP_RETURN_CODE 77
+      TIMEOUT ${timeout}
+      LABELS "${labels}"
+      ENVIRONMENT "${env};CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endfunction()
+
+set(cdik_node_executables_env
+  "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>")
+
+cdik_node_pytest_cases(cdik_node_process test_node_processes.py 90 "integration"
+  "${cdik_node_executables_env};CDIK_MAP_PUBLISHER_EXE=$<TARGET_FILE:cdik_node_test_map_publisher>"
   test_commands_at_125_hz
   test_pose_trigger_follows_the_poses
   test_hold_on_missed_deadline_and_resume
@@ -49,33 +68,14 @@ set(cdik_node_process_cases
   test_stale_map_holds_or_keeps_as_configured
   test_realtime_policies_of_the_threads
   test_busy_wait_keeps_both_triggers_running)
-foreach(case IN LISTS cdik_node_process_cases)
-  add_test(NAME cdik_node_process.${case}
-    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"
-            "${CMAKE_CURRENT_SOURCE_DIR}/test_node_processes.py" "${case}")
-  set_tests_properties(cdik_node_process.${case} PROPERTIES
-    SKIP_RETURN_CODE 77
-    TIMEOUT 90
-    LABELS "integration"
-    ENVIRONMENT "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_MAP_PUBLISHER_EXE=$<TARGET_FILE:cdik_node_test_map_publisher>;CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-endforeach()
 
 # The node's runtime parameters (test_node_parameters.py): the real node against cdik-param, the concurrent
 # test clients of components/parameters and a Cyclone DDS peer (cyclone_peer.py); DDS domains 130..159.
-set(cdik_node_parameters_cases
+cdik_node_pytest_cases(cdik_node_parameters test_node_parameters.py 180 "integration;parameters"
+  "${cdik_node_executables_env};CDIK_PARAM_EXE=$<TARGET_FILE:cdik-param>;CDIK_PARAM_TEST_CLIENT_EXE=$<TARGET_FILE:cdik_param_test_client>"
   test_clearance_change_settles_within_the_horizon
   test_every_rejection_keeps_the_old_value_and_reaches_the_status
   test_concurrent_clients_get_their_own_replies
   test_parameter_events_and_the_parameter_topic
   test_cdik_param_commands_against_the_node
   test_node_is_cdik_in_ros_discovery_info)
-foreach(case IN LISTS cdik_node_parameters_cases)
-  add_test(NAME cdik_node_parameters.${case}
-    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}"
-            "${CMAKE_CURRENT_SOURCE_DIR}/test_node_parameters.py" "${case}")
-  set_tests_properties(cdik_node_parameters.${case} PROPERTIES
-    SKIP_RETURN_CODE 77
-    TIMEOUT 180
-    LABELS "integration;parameters"
-    ENVIRONMENT "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_PARAM_EXE=$<TARGET_FILE:cdik-param>;CDIK_PARAM_TEST_CLIENT_EXE=$<TARGET_FILE:cdik_param_test_client>;CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-endforeach()

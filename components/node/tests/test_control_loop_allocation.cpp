@@ -11,6 +11,7 @@
 
 #include "cdik/node/octomap_pipeline.hpp"
 #include "loop_test_support.hpp"
+#include "map_sample_support.hpp"
 #include "support/octomap_fixtures.hpp"
 
 extern "C" {
@@ -140,15 +141,7 @@ TEST(ControlLoopAllocation, CyclesWithALiveOctomapAllocateNothing) {
   obstacles::testing::fillBox(tree, Eigen::Vector3d(0.06, -0.68, -0.10), Eigen::Vector3d(0.24, -0.64, 0.02));
   const obstacles::OctomapMessage message = obstacles::testing::binaryMessage(tree, "world");
   auto submit = [&](std::int64_t at_ns) {
-    ObstacleMapSample sample;
-    sample.topic = "/octomap_binary";
-    sample.frame_id = message.frame_id;
-    sample.received_ns = at_ns;
-    sample.stamp_ns = at_ns;
-    sample.id = message.id;
-    sample.resolution = message.resolution;
-    sample.data = message.data;
-    pipeline.submit(std::move(sample));
+    pipeline.submit(testing::mapSampleOf(message, at_ns, at_ns));
     ASSERT_TRUE(pipeline.ingestor().waitUntilIdle(std::chrono::seconds(10)));
   };
   LoopFixture f({}, &pipeline);

@@ -14,6 +14,7 @@
 #include "cdik/node/octomap_pipeline.hpp"
 #include "cdik/node/startup_settle.hpp"
 #include "loop_test_support.hpp"
+#include "map_sample_support.hpp"
 #include "support/octomap_fixtures.hpp"
 
 namespace cdik::node {
@@ -41,20 +42,6 @@ class RecordingReporter final : public RejectionReporter {
 const Eigen::Vector3d kSlabMin(0.06, -0.68, -0.10);
 const Eigen::Vector3d kSlabMax(0.24, -0.64, 0.02);
 
-ObstacleMapSample sampleOf(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns,
-                           const std::string& topic) {
-  ObstacleMapSample sample;
-  sample.topic = topic;
-  sample.frame_id = message.frame_id;
-  sample.stamp_ns = stamp_ns;
-  sample.received_ns = received_ns;
-  sample.binary = message.binary;
-  sample.id = message.id;
-  sample.resolution = message.resolution;
-  sample.data = message.data;
-  return sample;
-}
-
 obstacles::OctomapMessage slabMessage(const std::string& frame = "world") {
   octomap::OcTree tree(0.02);
   obstacles::testing::fillBox(tree, kSlabMin, kSlabMax);
@@ -68,7 +55,7 @@ struct PipelineFixture {
   /// Submits and waits until the worker has handled it.
   void submit(const obstacles::OctomapMessage& message, std::int64_t received_ns, std::int64_t stamp_ns = 0,
               const std::string& topic = "/octomap_binary") {
-    pipeline.submit(sampleOf(message, received_ns, stamp_ns, topic));
+    pipeline.submit(testing::mapSampleOf(message, received_ns, stamp_ns, topic));
     ASSERT_TRUE(pipeline.ingestor().waitUntilIdle(std::chrono::seconds(10)));
   }
 };
