@@ -70,10 +70,10 @@ SETTLE_TOLERANCE = 0.0015  # m: the median distance after settling is within thi
 # process tests allow the same); a miss caused by cdik's own compute is never allowed (the node's log says which).
 MAX_MISSES = 3
 # The node's loop and the Python command listener run SCHED_FIFO where this host allows it (root or rtprio), as
-# a teleop deployment runs cdik (README "The loop", deploy/cdik.yaml `loop:`) and its robot driver: on 2 cores shared by the node
-# and five Python processes, plain CFS scheduling alone delays either by 12-24 ms now and then (measured in CI:
-# a 24.6 ms gap, counted twice by Cyclone), which says nothing of cdik. Without the permission both run on
-# SCHED_OTHER and the report says so.
+# a teleop deployment runs cdik (README "The loop", deploy/cdik.yaml `loop:`) and its robot driver: on 2 cores
+# shared by the node and five Python processes, plain CFS scheduling alone delays either by 12-24 ms now and then
+# (measured in CI: a 24.6 ms gap, counted twice by Cyclone), which says nothing of cdik. Without the permission
+# both run on SCHED_OTHER and the report says so.
 NODE_LOOP_PRIORITY = 80
 NODE_DDS_PRIORITY = 70
 LISTENER_PRIORITY = 60
