@@ -3,7 +3,7 @@ project(cdik VERSION 0.1.0 LANGUAGES CXX)
 
 # cdik: collision-safe CLIK over Fast DDS. Components, in dependency order:
 #   msgs (generated ROS 2 type support) -> core (algorithm, no DDS) -> obstacles (OctoMap ingestion)
-#   -> node (the DDS participant) -> tools (tracker, benchmarks).
+#   -> ros_dds (ROS 2 plumbing on Fast DDS) -> parameters -> node (the DDS participant) -> tools (tracker, benchmarks).
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -56,6 +56,7 @@ add_subdirectory(components/msgs)
 add_subdirectory(components/core)
 add_subdirectory(components/obstacles)
 if(CDIK_BUILD_NODE)
+  add_subdirectory(components/ros_dds)
   add_subdirectory(components/parameters)
   add_subdirectory(components/node)
   add_subdirectory(components/tools)

@@ -10,14 +10,16 @@ scene: ur10e_box
 node:
   name: cdik          # ROS node name: [A-Za-z_][A-Za-z0-9_]* (the DDS participant name; ros_discovery_info)
   namespace: /        # ROS namespace: "/" or an absolute name
+  ros_distro: auto    # the ROS 2 graph layout: humble (24-byte Gid), jazzy (Iron and later, 16 bytes), or auto:
+                      # follow the first ROS 2 peer seen (its ros_discovery_info writer's type hash or none)
 
 dds:
   domain_id: 0                       # 0..232 (ROS_DOMAIN_ID of the ROS 2 nodes to talk to)
   # qos_file: ../qos/cdik_qos.xml    # Fast DDS XML profiles; default: $CDIK_QOS_FILE, then the project's
                                      # qos/cdik_qos.xml (source tree, then install share/cdik/qos)
-  participant_profile: cdik_participant   # transports: cdik_participant (SHM 4 MiB + UDPv4 4 MiB buffers),
-                                          # cdik_participant_shm (same host, Fast DDS peers only),
-                                          # cdik_participant_udp (see qos/README.md)
+  participant_profile: cdik_participant   # transports: cdik_participant (UDPv4, 4 MiB buffers: safe beside any
+                                          # peer), cdik_participant_shm_udp / cdik_participant_shm (shared memory:
+                                          # only where every Fast DDS process on the host is 2.9.x; qos/README.md)
 
 topics:                              # ROS topic names (absolute); on the wire as rt/<name> with ROS 2 types
   target_pose: /{chain}/target_pose  # geometry_msgs/PoseStamped per chain; {chain} is the chain name
@@ -31,11 +33,13 @@ topics:                              # ROS topic names (absolute); on the wire a
   octomap_full_enabled: false        # true: subscribe octomap_full as well
 
 qos:                                 # profile names in the QoS file (Fast DDS 2.9 <publisher>/<subscriber>)
-  pose_reader: cdik_pose_reader      # BEST_EFFORT KEEP_LAST 1 DEADLINE; cdik_pose_reliable_reader,
-                                     # cdik_pose_reader_no_deadline (ROS 2 publishers that offer no deadline)
+  pose_reader: cdik_pose_reader      # BEST_EFFORT KEEP_LAST 1 DEADLINE (publishers offering it: DDS monitors it)
+  pose_reader_any: cdik_pose_reader_no_deadline  # a second reader for publishers offering no deadline (ROS 2's
+                                     # default QoS, `ros2 topic pub`); "" turns it off
   joint_states_reader: cdik_joint_states_reader
   obstacle_reader: cdik_obstacle_reader   # RELIABLE TRANSIENT_LOCAL KEEP_LAST 1; cdik_obstacle_reader_volatile
-  command_writer: cdik_command_writer     # BEST_EFFORT KEEP_LAST 1 DEADLINE; cdik_command_reliable_writer
+  command_writer: cdik_command_reliable_writer  # RELIABLE KEEP_LAST 1 DEADLINE (ROS 2 default subscribers match);
+                                          # cdik_command_writer: BEST_EFFORT, needs command.writer_thread: false
   controller_writer: cdik_controller_writer
   status_writer: cdik_status_writer       # RELIABLE TRANSIENT_LOCAL KEEP_LAST 1
   deadline_allowance: 0.004          # s, (0, 0.1]: every deadline = loop period (1 / loop_rate) + this
@@ -70,6 +74,8 @@ input:
 command:
   joint_name_prefix: auto  # auto: URDF names for one chain, "<chain>_<joint>" for several; none; chain
   stamp: cycle             # cycle: the cycle's time; target: the stamp of the newest operator pose used
+  writer_thread: true      # write the command from the cdik-cmd-write thread (a RELIABLE write allocates: never on
+                           # the loop); false: write on the loop (BEST_EFFORT command writers only)
 
 controller_output:         # std_msgs/Float64MultiArray for a ros2_control forward command controller
   enabled: false

@@ -43,6 +43,18 @@ debian_packages=(
   python3-venv
 )
 
+# Test equipment, not the product: the real ROS 2 builds in ../shared/ros2-*/ (tests/ros2) run on Debian's
+# libraries, listed by each build's debian-packages.txt; building the cdik_msgs ROS 2 package on them (rosidl's
+# Python bindings) also needs Python's headers and setuptools. Only where ../shared is there.
+shared="${CDIK_SHARED_DIR:-$root/../shared}"
+ros2_lists=("$shared"/ros2-*/debian-packages.txt)
+if [ -e "${ros2_lists[0]}" ]; then
+  debian_packages+=(python3-dev python3-setuptools)
+  while read -r pkg; do
+    [ -n "$pkg" ] && debian_packages+=("$pkg")
+  done < <(grep -hv '^#' "${ros2_lists[@]}" | tr -s ' \t' '\n' | sort -u)
+fi
+
 missing=()
 for pkg in "${debian_packages[@]}"; do
   # dpkg-query is fast and reads only the local database.

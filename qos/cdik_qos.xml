@@ -36,8 +36,29 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <!-- The default: shared memory + UDPv4, both configured above (not the builtin transports). -->
+    <!-- The default: UDPv4 alone. Shared memory is not in the default because Fast DDS 2.9.1's SHM transport
+         aborts the process (boost::interprocess assertion in segment_manager.hpp) when a Fast DDS 2.14 participant
+         (ROS 2 Jazzy's rmw_fastrtps_cpp) shares /dev/shm on the same domain, whichever starts first: the robot's
+         safety node must never die because of a peer. -->
     <participant profile_name="cdik_participant">
+      <rtps>
+        <sendSocketBufferSize>4194304</sendSocketBufferSize>
+        <listenSocketBufferSize>4194304</listenSocketBufferSize>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>cdik.transports</name>
+              <value>cdik_udpv4</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- Shared memory + UDPv4 (cdik's default before Jazzy peers were met): same-host Fast DDS peers over shared
+         memory, everything else over UDP. Only where every Fast DDS process on the host is 2.9.x (cdik's tools,
+         ROS 2 Humble's rmw_fastrtps_cpp on Debian's Fast DDS), see above. -->
+    <participant profile_name="cdik_participant_shm_udp">
       <rtps>
         <sendSocketBufferSize>4194304</sendSocketBufferSize>
         <listenSocketBufferSize>4194304</listenSocketBufferSize>
@@ -52,7 +73,7 @@
       </rtps>
     </participant>
 
-    <!-- Same host only, Fast DDS peers only: shared memory alone (each sample sent once). -->
+    <!-- Same host only, Fast DDS 2.9.x peers only: shared memory alone (each sample sent once). -->
     <participant profile_name="cdik_participant_shm">
       <rtps>
         <propertiesPolicy>
@@ -66,7 +87,7 @@
       </rtps>
     </participant>
 
-    <!-- UDPv4 alone (to compare transports, or where /dev/shm is not shared). -->
+    <!-- UDPv4 alone: the same as the default, under the name earlier configurations used. -->
     <participant profile_name="cdik_participant_udp">
       <rtps>
         <sendSocketBufferSize>4194304</sendSocketBufferSize>

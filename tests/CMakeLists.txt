@@ -9,3 +9,7 @@ set_tests_properties(find_package_cdik PROPERTIES LABELS package)
 if(CDIK_BUILD_NODE)
   add_subdirectory(interop)
 endif()
+
+# Against real ROS 2 (the Humble and Jazzy builds in ../shared/ros2-*/, skipped when absent): rclpy nodes and the
+# ros2 command line on both RMWs, the cdik_msgs ROS 2 package (issue 11).
+add_subdirectory(ros2)

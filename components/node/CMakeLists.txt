@@ -2,6 +2,7 @@
 # behaviours), plus the scripted operator, the command listener and the latency benchmark.
 
 add_library(cdik_node_lib STATIC
+  src/command_relay.cpp
   src/command_writer.cpp
   src/config_mailbox.cpp
   src/control_loop.cpp
@@ -22,7 +23,7 @@ add_library(cdik_node_lib STATIC
 cdik_strict_warnings(cdik_node_lib)
 target_include_directories(cdik_node_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(cdik_node_lib
-  PUBLIC cdik_core cdik_msgs fastrtps fastcdr spdlog::spdlog Threads::Threads
+  PUBLIC cdik_core cdik_msgs cdik_ros_dds fastrtps fastcdr spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp)
 # Where the QoS profiles are found when the config does not name a file (see dds_support.hpp).
 target_compile_definitions(cdik_node_lib PRIVATE
@@ -65,7 +66,7 @@ add_dependencies(cdik-latency-bench cdik_node)
 
 install(TARGETS cdik_node cdik-operator cdik-listener cdik-latency-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The QoS profiles the node and the tools load (CDIK_INSTALL_QOS_FILE above points here).
-install(DIRECTORY "${PROJECT_SOURCE_DIR}/qos/" DESTINATION ${CMAKE_INSTALL_DATADIR}/cdik/qos)
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/qos/" DESTINATION ${CMAKE_INSTALL_DATADIR}/cdik/qos)  # ros2_qos.xml for reference
 
 if(CDIK_BUILD_TESTS)
   add_subdirectory(tests)

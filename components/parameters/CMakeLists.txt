@@ -1,12 +1,8 @@
-# cdik_parameters: ROS 2 parameters on a plain Fast DDS participant (the six parameter services as
-# rmw_fastrtps puts them on the wire, /parameter_events, a vendor-neutral parameter topic, ros_discovery_info)
+# cdik_parameters: ROS 2 parameters on a plain Fast DDS participant (the six parameter services for clients of
+# both ROS 2 RMWs, /parameter_events, a vendor-neutral parameter topic; the ROS plumbing is cdik_ros_dds's)
 # and its client. Generic: it knows parameter declarations, not the controller.
 add_library(cdik_parameters SHARED
-  src/dds_entities.cpp
-  src/endpoint_listeners.cpp
-  src/guid_bytes.cpp
   src/markdown_table.cpp
-  src/node_graph_announcer.cpp
   src/numeric_view.cpp
   src/parameter_client.cpp
   src/parameter_declaration.cpp
@@ -15,7 +11,6 @@ add_library(cdik_parameters SHARED
   src/parameter_server.cpp
   src/parameter_store.cpp
   src/parameter_value.cpp
-  src/qos_profiles.cpp
   src/ros_names.cpp
   src/value_text.cpp
   src/wire_conversion.cpp)
@@ -25,7 +20,7 @@ cdik_strict_warnings(cdik_parameters)
 target_include_directories(cdik_parameters PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(cdik_parameters PUBLIC cdik_msgs fastrtps PRIVATE spdlog::spdlog Threads::Threads)
+target_link_libraries(cdik_parameters PUBLIC cdik_ros_dds cdik_msgs fastrtps PRIVATE spdlog::spdlog Threads::Threads)
 
 # cdik's controller tunables as parameter declarations, and their all-or-nothing apply to a ControllerConfig.
 add_library(cdik_controller_parameters SHARED src/controller_parameters.cpp)

@@ -68,10 +68,10 @@ int runEcho(const apps::DdsOptions& dds) {
   apps::AppParticipant participant(dds, "cdik_bench_echo");
   fdds::TypeSupport type(new geometry_msgs::msg::dds_::PoseStamped_PubSubType());
   fdds::DataWriter* pong = node::dds::createWriter(
-      participant.publisher, node::dds::createTopic(participant.participant, kPongTopic, type),
+      participant.publisher, node::dds::createRosTopic(participant.participant, kPongTopic, type),
       node::dds::writerQos(participant.publisher, kPoseProfileWriter, dds.deadline()), kPoseProfileWriter);
   echo.setPong(pong);
-  node::dds::createReader(participant.subscriber, node::dds::createTopic(participant.participant, kPingTopic, type),
+  node::dds::createReader(participant.subscriber, node::dds::createRosTopic(participant.participant, kPingTopic, type),
                           node::dds::readerQos(participant.subscriber, kPoseProfileReader, dds.deadline()),
                           kPoseProfileReader, &echo, fdds::StatusMask::data_available());
   while (!stop.load()) {
@@ -372,16 +372,16 @@ int main(int argc, char** argv) {
       const auto writer_qos = node::dds::writerQos(participant.publisher, kPoseProfileWriter, dds.deadline());
       const auto reader_qos = node::dds::readerQos(participant.subscriber, kPoseProfileReader, dds.deadline());
       fdds::DataWriter* ping = node::dds::createWriter(
-          participant.publisher, node::dds::createTopic(participant.participant, kPingTopic, pose_type), writer_qos,
+          participant.publisher, node::dds::createRosTopic(participant.participant, kPingTopic, pose_type), writer_qos,
           kPoseProfileWriter);
       fdds::DataWriter* target = node::dds::createWriter(
-          participant.publisher, node::dds::createTopic(participant.participant, "/arm/target_pose", pose_type),
+          participant.publisher, node::dds::createRosTopic(participant.participant, "/arm/target_pose", pose_type),
           writer_qos, kPoseProfileWriter);
       node::dds::createReader(participant.subscriber,
-                              node::dds::createTopic(participant.participant, kPongTopic, pose_type), reader_qos,
+                              node::dds::createRosTopic(participant.participant, kPongTopic, pose_type), reader_qos,
                               kPoseProfileReader, &pong_listener, fdds::StatusMask::data_available());
       node::dds::createReader(participant.subscriber,
-                              node::dds::createTopic(participant.participant, "/cdik/joint_command", joint_type),
+                              node::dds::createRosTopic(participant.participant, "/cdik/joint_command", joint_type),
                               node::dds::readerQos(participant.subscriber, "cdik_command_reader", dds.deadline()),
                               "cdik_command_reader", &command_listener, fdds::StatusMask::data_available());
 

@@ -228,10 +228,10 @@ int main(int argc, char** argv) {
                                           << fdds::StatusMask::subscription_matched();
     auto command_qos = node::dds::readerQos(participant.subscriber, reader_profile, dds.deadline());
     node::dds::createReader(participant.subscriber,
-                            node::dds::createTopic(participant.participant, command_topic, joint_type), command_qos,
+                            node::dds::createRosTopic(participant.participant, command_topic, joint_type), command_qos,
                             reader_profile, &commands, command_mask);
     node::dds::createReader(participant.subscriber,
-                            node::dds::createTopic(participant.participant, status_topic, status_type),
+                            node::dds::createRosTopic(participant.participant, status_topic, status_type),
                             node::dds::readerQos(participant.subscriber, "cdik_status_reader"), "cdik_status_reader",
                             &status, fdds::StatusMask::data_available());
 

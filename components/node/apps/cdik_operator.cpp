@@ -191,12 +191,12 @@ int main(int argc, char** argv) {
       const std::size_t at = topic.find("{chain}");
       if (at != std::string::npos) topic.replace(at, 7, name);
       stream.writer = node::dds::createWriter(participant.publisher,
-                                              node::dds::createTopic(participant.participant, topic, pose_type),
+                                              node::dds::createRosTopic(participant.participant, topic, pose_type),
                                               writer_qos, writer_profile);
     }
     if (!no_wait_command) {
       node::dds::createReader(participant.subscriber,
-                              node::dds::createTopic(participant.participant, command_topic, joint_type),
+                              node::dds::createRosTopic(participant.participant, command_topic, joint_type),
                               node::dds::readerQos(participant.subscriber, "cdik_command_reader", dds.deadline()),
                               "cdik_command_reader", &commands, fdds::StatusMask::data_available());
     }

@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -17,23 +18,6 @@ namespace cdik::node {
 
 namespace fdds = eprosima::fastdds::dds;
 
-void ReaderDiagnostics::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
-  matched_.store(status.current_count, std::memory_order_relaxed);
-  if (status.current_count_change > 0) {
-    spdlog::info("{}: a writer matched ({} now)", topic_, status.current_count);
-  } else if (status.current_count_change < 0) {
-    spdlog::info("{}: a writer left ({} now)", topic_, status.current_count);
-  }
-}
-
-void ReaderDiagnostics::on_requested_incompatible_qos(fdds::DataReader*,
-                                                      const fdds::RequestedIncompatibleQosStatus& status) {
-  spdlog::warn(
-      "{}: a writer was not matched: incompatible {} QoS (see qos/README.md for what a ROS 2 publisher "
-      "must use)",
-      topic_, dds::qosPolicyName(status.last_policy_id));
-}
-
 PoseIntake::PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot,
                        LoopWakeup& wakeup, RejectionReporter& rejections)
     : ReaderDiagnostics(std::move(topic)),
@@ -42,15 +26,37 @@ PoseIntake::PoseIntake(std::string topic, PoseValidator validator, SharedLatestV
       wakeup_(wakeup),
       rejections_(rejections) {}
 
+void PoseIntake::on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& status) {
+  if (reader == deadline_reader_.load()) {
+    deadline_writers_.update(eprosima::fastrtps::rtps::iHandle2GUID(status.last_publication_handle),
+                             status.current_count_change);
+  }
+  ReaderDiagnostics::on_subscription_matched(reader, status);
+}
+
 void PoseIntake::on_data_available(fdds::DataReader* reader) {
   geometry_msgs::msg::dds_::PoseStamped_ sample;
   fdds::SampleInfo info;
   bool any_accepted = false;
+  const fdds::DataReader* deadline_reader = deadline_reader_.load();
+  const bool from_any_reader = deadline_reader != nullptr && reader != deadline_reader;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    // The deadline reader has this writer too: the pose is taken there (once).
+    if (from_any_reader && deadline_writers_.contains(info.sample_identity.writer_guid())) continue;
     PoseInput pose;
     pose.frame_id = sample.header().frame_id();
     pose.stamp_ns = rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+    if (pose.stamp_ns == 0) {
+      // `ros2 topic pub` (and many scripts) leave header.stamp at 0: such a pose is taken as stamped on receipt.
+      pose.stamp_ns = realtimeNs();
+      if (!zero_stamp_logged_.exchange(true)) {
+        spdlog::info(
+            "{}: a pose stamped 0 (as `ros2 topic pub` sends) is taken as stamped on receipt; later ones "
+            "are not logged",
+            topic());
+      }
+    }
     pose.position[0] = sample.pose().position().x();
     pose.position[1] = sample.pose().position().y();
     pose.position[2] = sample.pose().position().z();
@@ -80,10 +86,6 @@ void PoseIntake::on_data_available(fdds::DataReader* reader) {
     any_accepted = true;
   }
   if (any_accepted) wakeup_.notify();
-}
-
-void PoseIntake::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& status) {
-  deadline_misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
 }
 
 bool PoseIntake::latestForStartup(Eigen::Isometry3d& X_ST) {

@@ -13,6 +13,7 @@
 
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/node/clock.hpp"
+#include "cdik/node/command_relay.hpp"
 #include "cdik/node/command_writer.hpp"
 #include "cdik/node/config_mailbox.hpp"
 #include "cdik/node/control_loop.hpp"
@@ -37,26 +38,7 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 /// Counts the command writer's offered-deadline misses and logs matches / incompatible QoS.
-class WriterDiagnostics final : public fdds::DataWriterListener {
- public:
-  explicit WriterDiagnostics(std::string topic) : topic_(std::move(topic)) {}
-  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) override {
-    if (status.current_count_change > 0) spdlog::info("{}: a reader matched ({} now)", topic_, status.current_count);
-    if (status.current_count_change < 0) spdlog::info("{}: a reader left ({} now)", topic_, status.current_count);
-  }
-  void on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& status) override {
-    misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
-  }
-  void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& status) override {
-    spdlog::warn("{}: a reader was not matched: incompatible {} QoS (see qos/README.md)", topic_,
-                 dds::qosPolicyName(status.last_policy_id));
-  }
-  std::uint64_t misses() const { return misses_.load(std::memory_order_relaxed); }
-
- private:
-  std::string topic_;
-  std::atomic<std::uint64_t> misses_{0};
-};
+using WriterDiagnostics = ros_dds::WriterDiagnostics;
 
 const fdds::StatusMask kReaderMask = fdds::StatusMask::data_available()
                                      << fdds::StatusMask::subscription_matched()
@@ -144,6 +126,7 @@ struct CdikNode::Impl {
   std::unique_ptr<WriterDiagnostics> status_diagnostics;
 
   std::unique_ptr<CommandWriter> command_sink;
+  std::unique_ptr<CommandRelay> command_relay;  // the loop's sink when command.writer_thread
   std::unique_ptr<StatusPublisher> status;
   std::unique_ptr<MapIntake> map_intake;
   std::unique_ptr<ControlLoop> loop;
@@ -208,15 +191,24 @@ void CdikNode::Impl::createEntities() {
     const std::string topic = targetPoseTopic(config, model.chains[c].name);
     pose_intakes.push_back(std::make_unique<PoseIntake>(topic, PoseValidator(scene, model, static_cast<int>(c), limits),
                                                         inputs.targets[c], inputs.wakeup, rejections));
-    readers.push_back(dds::createReader(subscriber, dds::createTopic(participant, topic, pose_type),
-                                        dds::readerQos(subscriber, config.qos.pose_reader, deadline_s),
-                                        config.qos.pose_reader, pose_intakes.back().get(), kReaderMask));
+    fdds::Topic* pose_topic = dds::createRosTopic(participant, topic, pose_type);
+    PoseIntake* intake = pose_intakes.back().get();
+    fdds::DataReader* deadline_reader =
+        dds::createReader(subscriber, pose_topic, dds::readerQos(subscriber, config.qos.pose_reader, deadline_s),
+                          config.qos.pose_reader, intake, kReaderMask);
+    intake->setDeadlineReader(deadline_reader);
+    readers.push_back(deadline_reader);
+    if (!config.qos.pose_reader_any.empty()) {
+      readers.push_back(dds::createReader(subscriber, pose_topic,
+                                          dds::readerQos(subscriber, config.qos.pose_reader_any),
+                                          config.qos.pose_reader_any, intake, kReaderMask));
+    }
   }
   if (config.state.source == StateSource::kJointStates) {
     joint_state_intake =
         std::make_unique<JointStateIntake>(config.topics.joint_states, joint_names, inputs.joint_state, rejections);
     readers.push_back(dds::createReader(subscriber,
-                                        dds::createTopic(participant, config.topics.joint_states, joint_state_type),
+                                        dds::createRosTopic(participant, config.topics.joint_states, joint_state_type),
                                         dds::readerQos(subscriber, config.qos.joint_states_reader),
                                         config.qos.joint_states_reader, joint_state_intake.get(), kReaderMask));
   }
@@ -227,7 +219,7 @@ void CdikNode::Impl::createEntities() {
     for (const std::string& topic : map_topics) {
       map_diagnostics.push_back(std::make_unique<ReaderDiagnostics>(topic));
       fdds::DataReader* reader =
-          dds::createReader(subscriber, dds::createTopic(participant, topic, octomap_type),
+          dds::createReader(subscriber, dds::createRosTopic(participant, topic, octomap_type),
                             dds::readerQos(subscriber, config.qos.obstacle_reader), config.qos.obstacle_reader,
                             map_diagnostics.back().get(), kMapReaderMask);
       readers.push_back(reader);
@@ -236,41 +228,50 @@ void CdikNode::Impl::createEntities() {
   }
 
   command_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.joint_command);
+  const fdds::DataWriterQos command_qos = dds::writerQos(publisher, config.qos.command_writer, deadline_s);
+  if (command_qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS && !config.command.writer_thread) {
+    throw NodeConfigError(config.source +
+                          ": command.writer_thread = false with qos.command_writer = " + config.qos.command_writer +
+                          ", a RELIABLE profile: Fast DDS's reliable write() allocates, which must not run on the "
+                          "loop; allowed: writer_thread true, or a BEST_EFFORT profile such as cdik_command_writer");
+  }
   command_writer =
-      dds::createWriter(publisher, dds::createTopic(participant, config.topics.joint_command, joint_state_type),
-                        dds::writerQos(publisher, config.qos.command_writer, deadline_s), config.qos.command_writer,
-                        command_diagnostics.get(), kWriterMask);
+      dds::createWriter(publisher, dds::createRosTopic(participant, config.topics.joint_command, joint_state_type),
+                        command_qos, config.qos.command_writer, command_diagnostics.get(), kWriterMask);
   writers.push_back(command_writer);
   if (config.controller_output.enabled) {
     controller_diagnostics = std::make_unique<WriterDiagnostics>(config.controller_output.topic);
     controller_writer =
-        dds::createWriter(publisher, dds::createTopic(participant, config.controller_output.topic, multi_array_type),
+        dds::createWriter(publisher, dds::createRosTopic(participant, config.controller_output.topic, multi_array_type),
                           dds::writerQos(publisher, config.qos.controller_writer, deadline_s),
                           config.qos.controller_writer, controller_diagnostics.get(), kWriterMask);
     writers.push_back(controller_writer);
   }
   status_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.status);
-  status_writer = dds::createWriter(publisher, dds::createTopic(participant, config.topics.status, status_type),
+  status_writer = dds::createWriter(publisher, dds::createRosTopic(participant, config.topics.status, status_type),
                                     dds::writerQos(publisher, config.qos.status_writer), config.qos.status_writer,
                                     status_diagnostics.get(), kWriterMask);
   writers.push_back(status_writer);
 
   command_sink = std::make_unique<CommandWriter>(command_writer, controller_writer, joint_names,
                                                  config.controller_output.interface);
+  if (config.command.writer_thread) {
+    command_relay = std::make_unique<CommandRelay>(*command_sink, static_cast<Eigen::Index>(joint_names.size()));
+  }
   StatusCounters counters;
   counters.pose_deadline_misses = [this] {
     std::uint64_t total = 0;
     for (const auto& intake : pose_intakes) total += intake->deadlineMisses();
     return total;
   };
-  counters.command_deadline_misses = [this] { return command_diagnostics->misses(); };
+  counters.command_deadline_misses = [this] { return command_diagnostics->deadlineMisses(); };
   status = std::make_unique<StatusPublisher>(status_writer, model, scene.scene_frame, config.status.rate, rejections,
                                              counters, config.logging.timing_csv);
   map_intake = std::make_unique<MapIntake>(std::move(map_readers), *obstacles, rejections);
   spdlog::info(
       "DDS participant {} on domain {} (profile {}, QoS file {}); deadlines {:.1f} ms = period {:.1f} ms + "
       "allowance {:.1f} ms",
-      dds::guidText(participant->guid()), config.dds.domain_id, config.dds.participant_profile, qos_file,
+      dds::guidHex(participant->guid()), config.dds.domain_id, config.dds.participant_profile, qos_file,
       deadline_s * 1e3, controller.loopPeriod() * 1e3, config.qos.deadline_allowance * 1e3);
 }
 
@@ -360,8 +361,9 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   settings.command_stamp = n.config.command.stamp;
   settings.deadline_allowance_s = n.config.qos.deadline_allowance;
   settings.busy_wait_s = n.config.loop.busy_wait;
-  n.loop =
-      std::make_unique<ControlLoop>(n.model, settings, *n.mailbox, n.inputs, *n.obstacles, *n.command_sink, start.q);
+  CommandSink& sink = n.command_relay ? static_cast<CommandSink&>(*n.command_relay) : *n.command_sink;
+  if (n.command_relay) n.command_relay->start(n.config.loop);
+  n.loop = std::make_unique<ControlLoop>(n.model, settings, *n.mailbox, n.inputs, *n.obstacles, sink, start.q);
   n.status->attachLoop(n.loop.get());
 
   // The thread waits for its scheduling policy before the first cycle.
@@ -391,9 +393,11 @@ void CdikNode::stop() {
   if (n.loop_thread.joinable()) {
     n.loop_stop.store(true, std::memory_order_release);
     n.loop->requestWake();
-    n.loop_thread.join();  // the loop writes the final zero-velocity command on its way out
+    n.loop_thread.join();                          // the loop writes the final zero-velocity command on its way out
+    if (n.command_relay) n.command_relay->stop();  // writes the final command if it is still waiting
     spdlog::info("final zero-velocity command written after {} cycles", n.loop->cycles());
   }
+  if (n.command_relay) n.command_relay->stop();
   if (n.status) n.status->stopAndPublishFinal(1.0);
   if (n.command_writer != nullptr) n.command_writer->wait_for_acknowledgments(dds::toDuration(0.5));
   n.teardown();

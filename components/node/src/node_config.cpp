@@ -12,6 +12,8 @@
 
 #include "cdik/core/controller_config.hpp"
 #include "cdik/core/scene_file.hpp"
+#include "cdik/ros_dds/names.hpp"
+#include "cdik/ros_dds/node_graph.hpp"
 
 namespace cdik::node {
 namespace {
@@ -175,7 +177,7 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
     }
   }
 
-  const Section node = root.child("node", {"name", "namespace"});
+  const Section node = root.child("node", {"name", "namespace", "ros_distro"});
   config.node.name = node.text("name", config.node.name);
   {
     const std::string& name = config.node.name;
@@ -188,6 +190,14 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   if (config.node.ros_namespace != "/") {
     const std::string why = checkRosTopicName(config.node.ros_namespace);
     if (!why.empty()) node.fail("namespace", "'" + config.node.ros_namespace + "' " + why);
+  }
+  if (node.has("ros_distro")) {
+    const std::string distro = node.text("ros_distro", "auto");
+    try {
+      config.node.ros_distro = ros_dds::parseRosDistro(distro);
+    } catch (const std::invalid_argument& error) {
+      node.fail("ros_distro", error.what());
+    }
   }
 
   const Section dds = root.child("dds", {"domain_id", "qos_file", "participant_profile"});
@@ -230,8 +240,8 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   config.topics.octomap_full = topics.topic("octomap_full", config.topics.octomap_full);
   config.topics.octomap_full_enabled = topics.boolean("octomap_full_enabled", config.topics.octomap_full_enabled);
 
-  const Section qos = root.child("qos", {"pose_reader", "joint_states_reader", "obstacle_reader", "command_writer",
-                                         "controller_writer", "status_writer", "deadline_allowance"});
+  const Section qos = root.child("qos", {"pose_reader", "pose_reader_any", "joint_states_reader", "obstacle_reader",
+                                         "command_writer", "controller_writer", "status_writer", "deadline_allowance"});
   for (auto [key, field] :
        std::vector<std::pair<const char*, std::string*>>{{"pose_reader", &config.qos.pose_reader},
                                                          {"joint_states_reader", &config.qos.joint_states_reader},
@@ -242,6 +252,8 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
     *field = qos.text(key, *field);
     if (field->empty()) qos.fail(key, "must name a profile of the QoS file");
   }
+  // Empty turns the any-publisher pose reader off (then only publishers offering the deadline match).
+  config.qos.pose_reader_any = qos.text("pose_reader_any", config.qos.pose_reader_any);
   config.qos.deadline_allowance = qos.number("deadline_allowance", config.qos.deadline_allowance, 0.0, 0.1, true, "s");
 
   const Section loop =
@@ -275,12 +287,13 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   config.input.quaternion_tolerance =
       input.number("quaternion_tolerance", config.input.quaternion_tolerance, 0.0, 0.1, true, "");
 
-  const Section command = root.child("command", {"joint_name_prefix", "stamp"});
+  const Section command = root.child("command", {"joint_name_prefix", "stamp", "writer_thread"});
   config.command.joint_name_prefix = command.choice<JointNamePrefix>(
       "joint_name_prefix", config.command.joint_name_prefix,
       {{"auto", JointNamePrefix::kAuto}, {"none", JointNamePrefix::kNone}, {"chain", JointNamePrefix::kChain}});
   config.command.stamp = command.choice<CommandStamp>(
       "stamp", config.command.stamp, {{"cycle", CommandStamp::kCycle}, {"target", CommandStamp::kTarget}});
+  config.command.writer_thread = command.boolean("writer_thread", config.command.writer_thread);
 
   const Section controller = root.child("controller_output", {"enabled", "topic", "interface"});
   config.controller_output.enabled = controller.boolean("enabled", config.controller_output.enabled);
@@ -381,21 +394,7 @@ std::string targetPoseTopic(const NodeConfig& config, const std::string& chain) 
 }
 
 std::string checkRosTopicName(const std::string& name) {
-  if (name.empty()) return "is empty; expected an absolute ROS name such as /cdik/status";
-  if (name.front() != '/') return "is not absolute; expected a name starting with '/'";
-  if (name.size() > 1 && name.back() == '/') return "ends with '/'";
-  if (name.find("//") != std::string::npos) return "has an empty token ('//')";
-  for (char c : name) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '/')) {
-      return "has the character '" + std::string(1, c) + "'; allowed: letters, digits, '_' and '/'";
-    }
-  }
-  for (std::size_t at = 0; at != std::string::npos; at = name.find('/', at + 1)) {
-    if (at + 1 < name.size() && std::isdigit(static_cast<unsigned char>(name[at + 1]))) {
-      return "has a token starting with a digit";
-    }
-  }
-  return "";
+  return ros_dds::whyNotAbsoluteName(name);
 }
 
 const char* toString(LoopTrigger trigger) {

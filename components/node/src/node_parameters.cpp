@@ -6,8 +6,8 @@
 
 #include "cdik/node/realtime_setup.hpp"
 #include "cdik/parameters/controller_parameters.hpp"
-#include "cdik/parameters/node_graph_announcer.hpp"
 #include "cdik/parameters/parameter_server.hpp"
+#include "cdik/ros_dds/node_graph.hpp"
 
 namespace cdik::node {
 
@@ -18,7 +18,8 @@ struct NodeParameters::Impl {
       : node(node_in),
         options(options_in),
         pending(node.currentConfig()),
-        announcer(node.participant(), node.config().node.ros_namespace, node.config().node.name) {
+        announcer(node.participant(), node.config().node.ros_namespace, node.config().node.name,
+                  node.config().node.ros_distro) {
     const EndpointGuids guids = node.endpointGuids();
     announcer.addEntities(guids.readers, guids.writers);
 
@@ -58,8 +59,8 @@ struct NodeParameters::Impl {
 
   CdikNode& node;
   NodeParametersOptions options;
-  core::ControllerConfig pending;        // touched only by the constructor and the server's worker
-  params::NodeGraphAnnouncer announcer;  // outlives the server (declared before it)
+  core::ControllerConfig pending;         // touched only by the constructor and the server's worker
+  ros_dds::NodeGraphAnnouncer announcer;  // outlives the server (declared before it)
   std::unique_ptr<params::ParameterServer> server;
 };
 

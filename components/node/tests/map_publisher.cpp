@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
     apps::AppParticipant participant(dds, "cdik_test_map_publisher");
     fdds::TypeSupport type(new octomap_msgs::msg::dds_::Octomap_PubSubType());
     fdds::DataWriter* writer = node::dds::createWriter(
-        participant.publisher, node::dds::createTopic(participant.participant, topic, type),
+        participant.publisher, node::dds::createRosTopic(participant.participant, topic, type),
         node::dds::writerQos(participant.publisher, "cdik_obstacle_writer"), "cdik_obstacle_writer");
     const bool matched = apps::waitUntil(
         [&] {

@@ -158,8 +158,8 @@ TEST(JointNaming, TwoRobotsGetUniqueTfPrefixStyleNames) {
 }
 
 TEST(DdsSupport, RosTopicsGetTheRtPrefix) {
-  EXPECT_EQ(dds::rosTopicToDds("/cdik/joint_command"), "rt/cdik/joint_command");
-  EXPECT_THROW(dds::rosTopicToDds("cdik/status"), std::invalid_argument);
+  EXPECT_EQ(dds::ddsTopicName("/cdik/joint_command"), "rt/cdik/joint_command");
+  EXPECT_THROW(dds::ddsTopicName("cdik/status"), std::invalid_argument);
 }
 
 TEST(DdsSupport, DurationsHaveIntegerSecondsAndNanosecondsBelowOneSecond) {

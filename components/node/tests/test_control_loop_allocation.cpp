@@ -184,6 +184,7 @@ TEST(ControlLoopAllocation, CyclesWithALiveOctomapAllocateNothing) {
 
 // What Fast DDS's write() of the loop's preallocated JointState does on the heap, after warm-up, with a reader
 // in another participant of this process (samples go through the transports, not intra-process delivery).
+#include "cdik/node/command_relay.hpp"
 #include "cdik/node/command_writer.hpp"
 #include "cdik/node/dds_support.hpp"
 #include "cdik/node/joint_naming.hpp"
@@ -195,24 +196,38 @@ TEST(ControlLoopAllocation, CyclesWithALiveOctomapAllocateNothing) {
 namespace cdik::node {
 namespace {
 
-class DdsCommandWrite : public ::testing::TestWithParam<const char*> {};
+struct CommandPath {
+  const char* participant_profile;
+  const char* writer_profile;
+  const char* reader_profile;
+  bool relay;  // through the cdik-cmd-write thread (command.writer_thread), as the node does by default
+};
 
-TEST_P(DdsCommandWrite, AllocatesNothingAfterWarmUp) {
+std::ostream& operator<<(std::ostream& out, const CommandPath& path) {
+  return out << path.participant_profile << " " << path.writer_profile << " -> " << path.reader_profile
+             << (path.relay ? " (relayed)" : " (on the loop)");
+}
+
+class DdsCommandWrite : public ::testing::TestWithParam<CommandPath> {};
+
+// The loop's side of the command: what publishCommand() costs the loop thread (the counter is per thread).
+TEST_P(DdsCommandWrite, AllocatesNothingOnTheLoopAfterWarmUp) {
   namespace fdds = eprosima::fastdds::dds;
+  const CommandPath path = GetParam();
   dds::loadQosFile(std::string(CDIK_SOURCE_DIR) + "/qos/cdik_qos.xml");
   // 120..129: the node tests' range (the process tests use 10..119).
   const int domain = 120 + static_cast<int>(getpid() % 10);
-  fdds::DomainParticipant* writer_side = dds::createParticipant(domain, GetParam(), "alloc_writer");
-  fdds::DomainParticipant* reader_side = dds::createParticipant(domain, GetParam(), "alloc_reader");
+  fdds::DomainParticipant* writer_side = dds::createParticipant(domain, path.participant_profile, "alloc_writer");
+  fdds::DomainParticipant* reader_side = dds::createParticipant(domain, path.participant_profile, "alloc_reader");
   fdds::TypeSupport type_w(new sensor_msgs::msg::dds_::JointState_PubSubType());
   fdds::TypeSupport type_r(new sensor_msgs::msg::dds_::JointState_PubSubType());
   fdds::Publisher* publisher = dds::createPublisher(writer_side);
   fdds::Subscriber* subscriber = dds::createSubscriber(reader_side);
   fdds::DataWriter* writer =
-      dds::createWriter(publisher, dds::createTopic(writer_side, "/alloc/joint_command", type_w),
-                        dds::writerQos(publisher, "cdik_command_writer", 0.012), "cdik_command_writer");
-  dds::createReader(subscriber, dds::createTopic(reader_side, "/alloc/joint_command", type_r),
-                    dds::readerQos(subscriber, "cdik_command_reader", 0.012), "cdik_command_reader");
+      dds::createWriter(publisher, dds::createRosTopic(writer_side, "/alloc/joint_command", type_w),
+                        dds::writerQos(publisher, path.writer_profile, 0.012), path.writer_profile);
+  dds::createReader(subscriber, dds::createRosTopic(reader_side, "/alloc/joint_command", type_r),
+                    dds::readerQos(subscriber, path.reader_profile, 0.012), path.reader_profile);
   fdds::PublicationMatchedStatus matched;
   for (int i = 0; i < 10000; ++i) {  // wait for the match (up to 10 s)
     writer->get_publication_matched_status(matched);
@@ -221,24 +236,53 @@ TEST_P(DdsCommandWrite, AllocatesNothingAfterWarmUp) {
   }
   ASSERT_GT(matched.current_count, 0) << "the reader did not match";
   const auto names = sceneJointNames(ur10eBox().model, JointNamePrefix::kAuto);
-  CommandWriter sink(writer, nullptr, names, ControllerInterface::kPosition);
+  CommandWriter direct(writer, nullptr, names, ControllerInterface::kPosition);
+  CommandRelay relay(direct, static_cast<Eigen::Index>(names.size()));
+  if (path.relay) relay.start(defaultNodeConfig().loop);
+  CommandSink& sink = path.relay ? static_cast<CommandSink&>(relay) : direct;
   const core::SceneVector q = ur10eBox().q_start;
   const core::SceneVector qd = core::SceneVector::Zero(q.size());
-  for (int i = 0; i < 200; ++i) sink.publishCommand(q, qd, i);
+  // Relayed: paced, so that the relay thread writes (nearly) every command rather than only the newest.
+  const int pause_us = path.relay ? 200 : 0;
+  for (int i = 0; i < 200; ++i) {
+    sink.publishCommand(q, qd, i);
+    if (pause_us > 0) usleep(pause_us);
+  }
   long allocations = 0;
   {
     CountAllocations counter;
-    for (int i = 0; i < 500; ++i) sink.publishCommand(q, qd, i);
+    for (int i = 0; i < 500; ++i) {
+      sink.publishCommand(q, qd, i);
+      if (pause_us == 0) continue;
+      g_counting = false;  // not the sleep between cycles
+      usleep(pause_us);
+      g_counting = true;
+    }
     allocations = counter.count();
   }
+  relay.stop();
+  if (path.relay) {
+    EXPECT_GT(relay.written(), 400u) << "the relay wrote the commands";
+  }
+  EXPECT_EQ(relay.failedWrites(), 0u);
   dds::deleteParticipant(writer_side);
   dds::deleteParticipant(reader_side);
-  EXPECT_EQ(allocations, 0) << GetParam() << ": 500 writes of the preallocated JointState allocated " << allocations
-                            << " times";
+  EXPECT_EQ(allocations, 0) << path << ": 500 commands allocated " << allocations << " times on the loop";
 }
 
-INSTANTIATE_TEST_SUITE_P(Transports, DdsCommandWrite,
-                         ::testing::Values("cdik_participant", "cdik_participant_shm", "cdik_participant_udp"));
+INSTANTIATE_TEST_SUITE_P(
+    Transports, DdsCommandWrite,
+    ::testing::Values(CommandPath{"cdik_participant", "cdik_command_reliable_writer", "cdik_command_reliable_reader",
+                                  true},
+                      CommandPath{"cdik_participant_shm", "cdik_command_reliable_writer", "cdik_command_reader", true},
+                      CommandPath{"cdik_participant", "cdik_command_writer", "cdik_command_reader", false},
+                      CommandPath{"cdik_participant_shm", "cdik_command_writer", "cdik_command_reader", false},
+                      CommandPath{"cdik_participant_shm_udp", "cdik_command_writer", "cdik_command_reader", false}));
+
+TEST(DdsCommandWriteDefaults, TheNodeRelaysItsReliableDefault) {
+  EXPECT_EQ(defaultNodeConfig().qos.command_writer, "cdik_command_reliable_writer");
+  EXPECT_TRUE(defaultNodeConfig().command.writer_thread);
+}
 
 }  // namespace
 }  // namespace cdik::node

@@ -73,16 +73,16 @@ TEST_F(DdsPair, CommandWriterSendsNamesPositionsVelocitiesAndTheControllerArray)
   for (const ControllerInterface interface : {ControllerInterface::kPosition, ControllerInterface::kVelocity}) {
     const std::string suffix = interface == ControllerInterface::kPosition ? "p" : "v";
     fdds::DataWriter* joint_writer =
-        dds::createWriter(publisher, dds::createTopic(writer_side, "/test_" + suffix + "/joint_command", joint_w),
+        dds::createWriter(publisher, dds::createRosTopic(writer_side, "/test_" + suffix + "/joint_command", joint_w),
                           dds::writerQos(publisher, "cdik_command_reliable_writer"), "cdik_command_reliable_writer");
     fdds::DataWriter* array_writer =
-        dds::createWriter(publisher, dds::createTopic(writer_side, "/test_" + suffix + "/commands", array_w),
+        dds::createWriter(publisher, dds::createRosTopic(writer_side, "/test_" + suffix + "/commands", array_w),
                           dds::writerQos(publisher, "cdik_controller_writer"), "cdik_controller_writer");
     fdds::DataReader* joint_reader =
-        dds::createReader(subscriber, dds::createTopic(reader_side, "/test_" + suffix + "/joint_command", joint_r),
+        dds::createReader(subscriber, dds::createRosTopic(reader_side, "/test_" + suffix + "/joint_command", joint_r),
                           dds::readerQos(subscriber, "cdik_command_reliable_reader"), "cdik_command_reliable_reader");
     fdds::DataReader* array_reader =
-        dds::createReader(subscriber, dds::createTopic(reader_side, "/test_" + suffix + "/commands", array_r),
+        dds::createReader(subscriber, dds::createRosTopic(reader_side, "/test_" + suffix + "/commands", array_r),
                           dds::readerQos(subscriber, "cdik_command_reliable_reader"), "cdik_command_reliable_reader");
     ASSERT_TRUE(waitForMatch(joint_writer));
     ASSERT_TRUE(waitForMatch(array_writer));
@@ -123,12 +123,12 @@ class CountingReporter final : public RejectionReporter {
 
 TEST_F(DdsPair, JointStateIntakeMatchesNamesAndRefusesBadSamples) {
   fdds::DataWriter* writer =
-      dds::createWriter(publisher, dds::createTopic(writer_side, "/test/joint_states", joint_w),
+      dds::createWriter(publisher, dds::createRosTopic(writer_side, "/test/joint_states", joint_w),
                         dds::writerQos(publisher, "cdik_command_reliable_writer"), "cdik_command_reliable_writer");
   SharedLatestValueSlot<JointStateSample> slot;
   CountingReporter rejections;
   JointStateIntake intake("/test/joint_states", {"j1", "j2", "j3"}, slot, rejections);
-  dds::createReader(subscriber, dds::createTopic(reader_side, "/test/joint_states", joint_r),
+  dds::createReader(subscriber, dds::createRosTopic(reader_side, "/test/joint_states", joint_r),
                     dds::readerQos(subscriber, "cdik_command_reliable_reader"), "cdik_command_reliable_reader", &intake,
                     fdds::StatusMask::data_available());
   ASSERT_TRUE(waitForMatch(writer));

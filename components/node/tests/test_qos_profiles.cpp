@@ -5,6 +5,9 @@
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
+
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
@@ -86,13 +89,29 @@ TEST_F(QosProfiles, ObstacleMapsAreReliableTransientLocalKeepLastOne) {
 
 TEST_F(QosProfiles, ParticipantProfilesBuildTheirTransports) {
   const int domain = 200 + static_cast<int>(getpid() % 30);
-  for (const char* profile : {"cdik_participant", "cdik_participant_shm", "cdik_participant_udp"}) {
+  // The default has no shared memory: Fast DDS 2.9.1's SHM transport aborts when a 2.14 peer shares /dev/shm.
+  const std::vector<std::pair<const char*, std::vector<std::string>>> expected = {
+      {"cdik_participant", {"UDPv4"}},
+      {"cdik_participant_udp", {"UDPv4"}},
+      {"cdik_participant_shm", {"SHM"}},
+      {"cdik_participant_shm_udp", {"SHM", "UDPv4"}}};
+  for (const auto& [profile, kinds] : expected) {
     auto* participant = dds::createParticipant(domain, profile, "cdik_qos_test");
     ASSERT_NE(participant, nullptr) << profile;
     eprosima::fastdds::dds::DomainParticipantQos qos;
     participant->get_qos(qos);
     EXPECT_FALSE(qos.transport().use_builtin_transports) << profile;
-    EXPECT_EQ(qos.transport().user_transports.size(), std::string(profile) == "cdik_participant" ? 2u : 1u) << profile;
+    std::vector<std::string> built;
+    for (const auto& descriptor : qos.transport().user_transports) {
+      if (dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(descriptor.get())) {
+        built.emplace_back("SHM");
+      } else if (dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(descriptor.get())) {
+        built.emplace_back("UDPv4");
+      } else {
+        built.emplace_back("other");
+      }
+    }
+    EXPECT_EQ(built, kinds) << profile;
     dds::deleteParticipant(participant);
   }
   EXPECT_THROW(dds::createParticipant(domain, "no_such_profile", "x"), std::runtime_error);

@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <thread>
 
-#include "dds_entities.hpp"
+#include "cdik/parameters/ros_names.hpp"
+#include "cdik/ros_dds/entities.hpp"
+#include "cdik/ros_dds/service_client.hpp"
 #include "parameter_services.hpp"
-#include "service_requester.hpp"
 
 namespace cdik::parameters {
 
@@ -33,14 +34,14 @@ struct ParameterClient::Impl {
     throw std::invalid_argument("no parameter service named '" + service + "'");
   }
 
-  DdsEntities dds;
-  ServiceRequester<ListParametersService> list;
-  ServiceRequester<GetParametersService> get;
-  ServiceRequester<SetParametersService> set;
-  ServiceRequester<SetParametersAtomicallyService> set_atomically;
-  ServiceRequester<DescribeParametersService> describe;
-  ServiceRequester<GetParameterTypesService> get_types;
-  RequesterCounters counters;
+  ros_dds::DdsEntities dds;
+  ros_dds::ServiceClient<ListParametersService> list;
+  ros_dds::ServiceClient<GetParametersService> get;
+  ros_dds::ServiceClient<SetParametersService> set;
+  ros_dds::ServiceClient<SetParametersAtomicallyService> set_atomically;
+  ros_dds::ServiceClient<DescribeParametersService> describe;
+  ros_dds::ServiceClient<GetParameterTypesService> get_types;
+  ros_dds::RequesterCounters counters;
 };
 
 ParameterClient::ParameterClient(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn)

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include "cdik/parameters/guid_bytes.hpp"
 #include "cdik/parameters/wire_conversion.hpp"
+#include "cdik/ros_dds/guid.hpp"
 
 namespace cdik::parameters::detail {
 namespace {
@@ -58,7 +58,7 @@ cdik_msgs::msg::dds_::ParameterUpdateResult_ updateResult(const rcl_interfaces::
   outcome.reason(result.reason);
   outcome.requested_value(update.value());
   outcome.value(toWire(value_after ? *value_after : ParameterValue{}));
-  outcome.request_writer_guid(guidBytes(request.writer_guid()));
+  outcome.request_writer_guid(ros_dds::guidBytes(request.writer_guid()));
   outcome.request_sequence_number(request.sequence_number().to64long());
   return outcome;
 }

@@ -8,19 +8,17 @@
 #include <stdexcept>
 #include <thread>
 
-#include "cdik/parameters/node_graph_announcer.hpp"
-#include "cdik/parameters/qos_profiles.hpp"
 #include "cdik/parameters/ros_names.hpp"
 #include "cdik/parameters/wire_conversion.hpp"
+#include "cdik/ros_dds/entities.hpp"
+#include "cdik/ros_dds/node_graph.hpp"
+#include "cdik/ros_dds/service_server.hpp"
 #include "cdik_msgs/msg/ParameterUpdateResultPubSubTypes.h"
-#include "dds_entities.hpp"
-#include "endpoint_listeners.hpp"
 #include "parameter_messages.hpp"
 #include "parameter_queries.hpp"
 #include "parameter_services.hpp"
 #include "rcl_interfaces/msg/ParameterEventPubSubTypes.h"
 #include "rcl_interfaces/msg/ParameterPubSubTypes.h"
-#include "service_responder.hpp"
 
 namespace cdik::parameters {
 
@@ -73,16 +71,17 @@ struct ParameterServer::Impl {
         get_types(
             dds, fqn, &wake, [this](const auto& request) { return answerGetTypes(store, request); },
             options.reply_match_timeout),
-        event_matches(dds.makeWriterListener<WriterMatchListener>(ddsTopicName(kParameterEventsTopic), &wake)),
-        update_events(dds.makeReaderListener<ReaderEventListener>(ddsTopicName(parameterUpdatesTopic(fqn)), &wake)) {
+        event_matches(dds.makeWriterListener<ros_dds::WriterWakeListener>(ddsTopicName(kParameterEventsTopic), &wake)),
+        update_events(
+            dds.makeReaderListener<ros_dds::ReaderWakeListener>(ddsTopicName(parameterUpdatesTopic(fqn)), &wake)) {
     if (!callbacks.apply) throw std::invalid_argument("parameter server " + fqn + ": no apply callback");
     event_writer = dds.createWriter<rcl_interfaces::msg::dds_::ParameterEvent_PubSubType>(
-        ddsTopicName(kParameterEventsTopic), parameterEventsWriterQos(), event_matches);
+        ddsTopicName(kParameterEventsTopic), "ros2_parameter_events_writer", event_matches);
     if (options.parameter_topic) {
       update_reader = dds.createReader<rcl_interfaces::msg::dds_::Parameter_PubSubType>(
-          ddsTopicName(parameterUpdatesTopic(fqn)), parameterUpdatesReaderQos(), update_events);
+          ddsTopicName(parameterUpdatesTopic(fqn)), "cdik_parameter_updates_reader", update_events);
       result_writer = dds.createWriter<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType>(
-          ddsTopicName(parameterUpdateResultsTopic(fqn)), parameterUpdateResultsWriterQos());
+          ddsTopicName(parameterUpdateResultsTopic(fqn)), "cdik_parameter_update_results_writer");
     }
   }
 
@@ -259,28 +258,28 @@ struct ParameterServer::Impl {
   ParameterStore store;  // written only by the worker, under values_mutex; read by the worker without it
   mutable std::mutex values_mutex;
   ParameterServerCallbacks callbacks;
-  WakeSignal wake;
-  DdsEntities dds;
-  ServiceResponder<ListParametersService> list;
-  ServiceResponder<GetParametersService> get;
-  ServiceResponder<SetParametersService> set;
-  ServiceResponder<SetParametersAtomicallyService> set_atomically;
-  ServiceResponder<DescribeParametersService> describe;
-  ServiceResponder<GetParameterTypesService> get_types;
-  WriterMatchListener* event_matches;  // listeners are owned by dds, which outlives every entity
-  ReaderEventListener* update_events;
+  ros_dds::WakeSignal wake;
+  ros_dds::DdsEntities dds;
+  ros_dds::ServiceServer<ListParametersService> list;
+  ros_dds::ServiceServer<GetParametersService> get;
+  ros_dds::ServiceServer<SetParametersService> set;
+  ros_dds::ServiceServer<SetParametersAtomicallyService> set_atomically;
+  ros_dds::ServiceServer<DescribeParametersService> describe;
+  ros_dds::ServiceServer<GetParameterTypesService> get_types;
+  ros_dds::WriterWakeListener* event_matches;  // listeners are owned by dds, which outlives every entity
+  ros_dds::ReaderWakeListener* update_events;
   eprosima::fastdds::dds::DataWriter* event_writer = nullptr;
   eprosima::fastdds::dds::DataReader* update_reader = nullptr;
   eprosima::fastdds::dds::DataWriter* result_writer = nullptr;
   std::atomic<bool> stopping{false};
   std::thread worker;
-  NodeGraphAnnouncer* announcer = nullptr;
+  ros_dds::NodeGraphAnnouncer* announcer = nullptr;
 };
 
 ParameterServer::ParameterServer(eprosima::fastdds::dds::DomainParticipant* participant, ParameterServerOptions options,
                                  std::vector<ParameterDeclaration> declarations,
                                  std::map<std::string, ParameterValue> initial_values,
-                                 ParameterServerCallbacks callbacks, NodeGraphAnnouncer* announcer)
+                                 ParameterServerCallbacks callbacks, ros_dds::NodeGraphAnnouncer* announcer)
     : impl_(std::make_unique<Impl>(participant, std::move(options), std::move(declarations), initial_values,
                                    std::move(callbacks))) {
   if (announcer) {
@@ -324,7 +323,7 @@ std::vector<GUID_t> ParameterServer::writerGuids() const {
 }
 
 std::size_t ParameterServer::parameterEventReaderCount() const {
-  return impl_->event_matches->matchedReaders().size();
+  return impl_->event_matches->matched().size();
 }
 
 }  // namespace cdik::parameters

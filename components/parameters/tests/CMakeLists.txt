@@ -9,6 +9,7 @@ target_include_directories(cdik_parameters_test_support PUBLIC "${CMAKE_CURRENT_
 add_executable(cdik_param_test_server param_test_server.cpp)
 cdik_strict_warnings(cdik_param_test_server)
 target_link_libraries(cdik_param_test_server PRIVATE cdik_controller_parameters CLI11::CLI11)
+target_compile_definitions(cdik_param_test_server PRIVATE CDIK_QOS_FILE="${PROJECT_SOURCE_DIR}/qos/cdik_qos.xml")
 
 add_executable(cdik_param_test_client param_test_client.cpp)
 cdik_strict_warnings(cdik_param_test_client)

@@ -18,9 +18,11 @@
 #include <thread>
 
 #include "cdik/parameters/controller_parameters.hpp"
-#include "cdik/parameters/guid_bytes.hpp"
-#include "cdik/parameters/node_graph_announcer.hpp"
 #include "cdik/parameters/parameter_server.hpp"
+#include "cdik/ros_dds/guid.hpp"
+#include "cdik/ros_dds/node_graph.hpp"
+#include "cdik/ros_dds/participant.hpp"
+#include "cdik/ros_dds/qos.hpp"
 
 namespace {
 
@@ -59,13 +61,13 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, onSignal);
   std::signal(SIGINT, onSignal);
 
-  fastdds::DomainParticipantQos qos = fastdds::PARTICIPANT_QOS_DEFAULT;
-  qos.name("cdik_param_test_server");
-  NodeGraphAnnouncer::addRos2ParticipantUserData(qos);
-  fastdds::DomainParticipant* participant =
-      fastdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos);
-  if (!participant) {
-    std::cerr << "cannot create a participant on domain " << domain << "\n";
+  // The node's own participant profile, so that discovery (the vendor of each client) is seen from the start.
+  fastdds::DomainParticipant* participant = nullptr;
+  try {
+    cdik::ros_dds::loadQosFile(CDIK_QOS_FILE);
+    participant = cdik::ros_dds::createParticipant(domain, "cdik_participant", "cdik_param_test_server");
+  } catch (const std::exception& error) {
+    std::cerr << error.what() << "\n";
     return 1;
   }
   {
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
         say("changed " + update.name + " = " + formatValue(update.value) + " (" + updateSourceName(source) + ")");
       }
     };
-    NodeGraphAnnouncer announcer(participant, "/", "cdik");
+    cdik::ros_dds::NodeGraphAnnouncer announcer(participant, "/", "cdik");
     ParameterServer server(participant, ParameterServerOptions{}, declarations, initial, callbacks, &announcer);
     if (await_event_reader_s > 0) {
       const auto deadline =
@@ -101,10 +103,9 @@ int main(int argc, char** argv) {
       }
     }
     server.start();
-    say("ready " + formatGuid(participant->guid()));
+    say("ready " + cdik::ros_dds::formatGuid(participant->guid()));
     while (!g_stop && !stdinClosed()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  participant->delete_contained_entities();
-  fastdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  cdik::ros_dds::deleteParticipant(participant);
   return 0;
 }

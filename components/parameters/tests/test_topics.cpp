@@ -6,11 +6,11 @@
 #include <set>
 
 #include "cdik/parameters/controller_parameters.hpp"
-#include "cdik/parameters/guid_bytes.hpp"
 #include "cdik/parameters/parameter_client.hpp"
-#include "cdik/parameters/qos_profiles.hpp"
 #include "cdik/parameters/ros_names.hpp"
 #include "cdik/parameters/wire_conversion.hpp"
+#include "cdik/ros_dds/guid.hpp"
+#include "cdik/ros_dds/qos.hpp"
 #include "cdik_msgs/msg/ParameterUpdateResultPubSubTypes.h"
 #include "rcl_interfaces/msg/ParameterEventPubSubTypes.h"
 #include "rcl_interfaces/msg/ParameterPubSubTypes.h"
@@ -36,7 +36,7 @@ TEST(ParameterEvents, StartUpListsEveryParameterAndEachAcceptedChangeFollows) {
   TestParticipant participant(kDomainParameterEvents);
   // ROS 2's parameter-events QoS (RELIABLE, VOLATILE, KEEP_LAST 1000), created before the server starts so the
   // VOLATILE start-up event reaches it (the server waits for this reader).
-  EventReader events(participant, ddsTopicName(kParameterEventsTopic), parameterEventsReaderQos());
+  EventReader events(participant, ddsTopicName(kParameterEventsTopic), ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
   TestServer server(kDomainParameterEvents, {"--await-event-reader", "15"});
 
   dds::SampleInfo info;
@@ -81,12 +81,12 @@ TEST(ParameterTopic, UpdatesAreAppliedOrRejectedAndEachOutcomeIsPublished) {
   TestServer server(kDomainParameterTopic);
   TestParticipant participant(kDomainParameterTopic);
   TypedReader<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType> results(
-      participant, ddsTopicName(parameterUpdateResultsTopic("/cdik")), parameterUpdateResultsReaderQos());
+      participant, ddsTopicName(parameterUpdateResultsTopic("/cdik")), ros_dds::readerQos(participant.subscriber(), "cdik_parameter_update_results_reader"));
   TypedWriter<rcl_interfaces::msg::dds_::Parameter_PubSubType> updates(
-      participant, ddsTopicName(parameterUpdatesTopic("/cdik")), parameterUpdatesWriterQos());
+      participant, ddsTopicName(parameterUpdatesTopic("/cdik")), ros_dds::writerQos(participant.publisher(), "cdik_parameter_updates_writer"));
   ASSERT_TRUE(results.waitForMatch());
   ASSERT_TRUE(updates.waitForMatch());
-  const GuidBytes writer = guidBytes(updates.get()->guid());
+  const ros_dds::GuidBytes writer = ros_dds::guidBytes(updates.get()->guid());
 
   ASSERT_TRUE(updates.write(toWire(NamedValue{"clearance", 0.02})));
   const auto accepted = results.take(kReplyTimeout);
@@ -126,11 +126,11 @@ TEST(ParameterTopic, UpdatesAreAppliedOrRejectedAndEachOutcomeIsPublished) {
 TEST(DiscoveryInfo, AnnouncesNodeCdikWithItsServiceAndTopicEndpoints) {
   TestParticipant participant(kDomainDiscoveryInfo);
   TypedReader<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType> graph(participant, kDiscoveryInfoTopic,
-                                                                                   discoveryInfoReaderQos());
-  EventReader events(participant, ddsTopicName(kParameterEventsTopic), parameterEventsReaderQos());
+                                                                                   ros_dds::readerQos(participant.subscriber(), "ros2_discovery_info_reader"));
+  EventReader events(participant, ddsTopicName(kParameterEventsTopic), ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
   // A plain writer on a request topic: what it matches is the server's request reader, found by discovery.
   TypedWriter<rcl_interfaces::srv::dds_::GetParameters_Request_PubSubType> request(
-      participant, serviceRequestTopic("/cdik", "get_parameters"), serviceRequestWriterQos());
+      participant, serviceRequestTopic("/cdik", "get_parameters"), ros_dds::writerQos(participant.publisher(), "ros2_services_writer"));
   TestServer server(kDomainDiscoveryInfo);
   ASSERT_TRUE(request.waitForMatch());
   ASSERT_TRUE(events.waitForMatch());
@@ -152,18 +152,18 @@ TEST(DiscoveryInfo, AnnouncesNodeCdikWithItsServiceAndTopicEndpoints) {
   EXPECT_EQ(node.node_name().to_string(), "cdik");
 
   // The participant gid: the server's GUID prefix and the participant entity id 0.0.1.c1.
-  const GuidBytes participant_gid = info->gid().data();
-  const GuidBytes writer_gid = guidBytes(event_writer);
+  const ros_dds::GuidBytes participant_gid = info->gid().data();
+  const ros_dds::GuidBytes writer_gid = ros_dds::guidBytes(event_writer);
   EXPECT_TRUE(std::equal(participant_gid.begin(), participant_gid.begin() + 12, writer_gid.begin()));
   EXPECT_EQ((std::vector<std::uint8_t>(participant_gid.begin() + 12, participant_gid.end())),
             (std::vector<std::uint8_t>{0, 0, 1, 0xc1}));
 
   auto contains = [](const std::vector<rmw_dds_common::msg::dds_::Gid_>& gids, const GUID_t& guid) {
-    return std::any_of(gids.begin(), gids.end(), [&](const auto& gid) { return gid.data() == guidBytes(guid); });
+    return std::any_of(gids.begin(), gids.end(), [&](const auto& gid) { return gid.data() == ros_dds::guidBytes(guid); });
   };
   EXPECT_TRUE(contains(node.reader_gid_seq(), request_reader));
   EXPECT_TRUE(contains(node.writer_gid_seq(), event_writer));
-  std::set<GuidBytes> unique;
+  std::set<ros_dds::GuidBytes> unique;
   for (const auto& gid : node.reader_gid_seq()) unique.insert(gid.data());
   for (const auto& gid : node.writer_gid_seq()) unique.insert(gid.data());
   EXPECT_EQ(unique.size(), 15u);

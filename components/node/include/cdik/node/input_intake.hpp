@@ -22,36 +22,32 @@
 #include "cdik/node/input_rejections.hpp"
 #include "cdik/node/obstacle_seam.hpp"
 #include "cdik/node/pose_validation.hpp"
+#include "cdik/ros_dds/diagnostics.hpp"
 
 namespace cdik::node {
 
-/// Logs matches and incompatible QoS of a reader (what a ROS user needs to see when a topic does not connect).
-class ReaderDiagnostics : public eprosima::fastdds::dds::DataReaderListener {
- public:
-  explicit ReaderDiagnostics(std::string topic) : topic_(std::move(topic)) {}
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
-  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
-                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
-  const std::string& topic() const { return topic_; }
-  int matchedWriters() const { return matched_.load(std::memory_order_relaxed); }
-
- private:
-  std::string topic_;
-  std::atomic<int> matched_{0};
-};
+/// Logs matches and incompatible QoS of a reader, counts its deadline misses (cdik_ros_dds's account of it).
+using ReaderDiagnostics = ros_dds::ReaderDiagnostics;
 
 /// /<chain>/target_pose: checks each pose (pose_validation.hpp), hands accepted ones to the loop.
+///
+/// One intake serves the chain's two readers: the deadline reader (qos.pose_reader, 12 ms: DDS monitors a
+/// publisher that offers the deadline) and the any-publisher reader (qos.pose_reader_any, no deadline: a ROS 2
+/// default publisher, `ros2 topic pub`). A writer that offers the deadline matches both; its samples are taken
+/// from the deadline reader only, so each pose counts once.
 class PoseIntake final : public ReaderDiagnostics {
  public:
   PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot, LoopWakeup& wakeup,
              RejectionReporter& rejections);
 
-  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
-                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+  /// The reader whose matched writers the other reader leaves to it (set right after its creation: nothing can
+  /// match before discovery, milliseconds later).
+  void setDeadlineReader(const eprosima::fastdds::dds::DataReader* reader) { deadline_reader_.store(reader); }
 
-  std::uint64_t deadlineMisses() const { return deadline_misses_.load(std::memory_order_relaxed); }
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+
   std::uint64_t accepted() const { return accepted_.load(std::memory_order_relaxed); }
   bool anyAccepted() const { return accepted() > 0; }
   /// The newest accepted target (start-up only, before the loop consumes the slot).
@@ -62,8 +58,10 @@ class PoseIntake final : public ReaderDiagnostics {
   SharedLatestValueSlot<TargetSample>& slot_;
   LoopWakeup& wakeup_;
   RejectionReporter& rejections_;
+  std::atomic<const eprosima::fastdds::dds::DataReader*> deadline_reader_{nullptr};
+  ros_dds::MatchedEndpoints deadline_writers_;  // the writers the deadline reader matched
+  std::atomic<bool> zero_stamp_logged_{false};
   std::atomic<std::uint64_t> accepted_{0};
-  std::atomic<std::uint64_t> deadline_misses_{0};
   std::mutex startup_mutex_;
   Eigen::Isometry3d startup_target_ = Eigen::Isometry3d::Identity();
 };

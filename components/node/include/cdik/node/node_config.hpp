@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "cdik/ros_dds/node_graph.hpp"
+
 namespace cdik::node {
 
 /// A configuration error: the message names the source, the field, the value and the allowed range.
@@ -55,6 +57,9 @@ struct NodeConfig {
   struct Node {
     std::string name = "cdik";  ///< ROS node name (ros_discovery_info, parameters)
     std::string ros_namespace = "/";
+    /// The ROS 2 graph layout of ros_discovery_info (Humble: 24-byte Gid; Iron and later: 16); auto: follow
+    /// the first ROS 2 peer seen (cdik/ros_dds/node_graph.hpp).
+    ros_dds::RosDistro ros_distro = ros_dds::RosDistro::kAuto;
   } node;
 
   struct Dds {
@@ -77,10 +82,13 @@ struct NodeConfig {
 
   /// Profile names in the QoS file (Fast DDS 2.9: <publisher>/<subscriber> profiles).
   struct Qos {
-    std::string pose_reader = "cdik_pose_reader";
+    std::string pose_reader = "cdik_pose_reader";  ///< deadline-monitored: publishers offering the deadline
+    /// A second pose reader per chain for publishers that offer no deadline (ROS 2's default QoS, `ros2 topic
+    /// pub`); a writer both match is read through pose_reader only. Empty: none.
+    std::string pose_reader_any = "cdik_pose_reader_no_deadline";
     std::string joint_states_reader = "cdik_joint_states_reader";
     std::string obstacle_reader = "cdik_obstacle_reader";
-    std::string command_writer = "cdik_command_writer";
+    std::string command_writer = "cdik_command_reliable_writer";  ///< RELIABLE: ROS 2 default subscribers match
     std::string controller_writer = "cdik_controller_writer";
     std::string status_writer = "cdik_status_writer";
     /// Every deadline is loop period + this allowance, in s (Fast DDS fires deadline callbacks up to 1 ms
@@ -126,6 +134,9 @@ struct NodeConfig {
   struct Command {
     JointNamePrefix joint_name_prefix = JointNamePrefix::kAuto;
     CommandStamp stamp = CommandStamp::kCycle;
+    /// Write the command from the cdik-cmd-write thread (command_relay.hpp) instead of the loop: required with a
+    /// RELIABLE command writer (its write() allocates); false writes on the loop (BEST_EFFORT profiles only).
+    bool writer_thread = true;
   } command;
 
   /// Optional std_msgs/Float64MultiArray for ros2_control forward position / velocity controllers.

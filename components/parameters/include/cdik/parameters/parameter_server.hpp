@@ -29,9 +29,11 @@
 #include "cdik/parameters/parameter_store.hpp"
 #include "cdik/parameters/parameter_value.hpp"
 
-namespace cdik::parameters {
-
+namespace cdik::ros_dds {
 class NodeGraphAnnouncer;
+}  // namespace cdik::ros_dds
+
+namespace cdik::parameters {
 
 /// Where a set came from, for the node's status topic and log.
 enum class UpdateSource { kSetParameters, kSetParametersAtomically, kParameterTopic };
@@ -70,7 +72,7 @@ class ParameterServer {
   /// throws std::invalid_argument for a bad table or value.
   ParameterServer(eprosima::fastdds::dds::DomainParticipant* participant, ParameterServerOptions options,
                   std::vector<ParameterDeclaration> declarations, std::map<std::string, ParameterValue> initial_values,
-                  ParameterServerCallbacks callbacks, NodeGraphAnnouncer* announcer = nullptr);
+                  ParameterServerCallbacks callbacks, ros_dds::NodeGraphAnnouncer* announcer = nullptr);
   /// Stops the worker and deletes the endpoints (and removes them from the announcer, which must outlive
   /// the server).
   ~ParameterServer();

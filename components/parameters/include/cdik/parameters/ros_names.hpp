@@ -1,21 +1,20 @@
 #pragma once
-// ROS 2 names as they appear on the DDS wire (see ../shared/NOTES-ros2-wire.md, "Names").
+// The parameter server's own ROS names. The general ROS 2 naming rules (node names, topic resolution, the DDS
+// topics of topics and services) are cdik_ros_dds's (cdik/ros_dds/names.hpp).
 
 #include <string>
 #include <vector>
 
+#include "cdik/ros_dds/names.hpp"
+
 namespace cdik::parameters {
 
-/// "/" + "cdik" -> "/cdik", "/arm" + "cdik" -> "/arm/cdik". Throws std::invalid_argument for a namespace
-/// not starting with '/' or a name that is empty or contains '/'.
-std::string fullyQualifiedNodeName(const std::string& node_namespace, const std::string& node_name);
-
-/// ROS topic "/a/b" (or "a/b") -> DDS topic "rt/a/b".
-std::string ddsTopicName(const std::string& ros_topic);
-
-/// rq/<node>/<service>Request and rr/<node>/<service>Reply, e.g. rq/cdik/set_parametersRequest.
-std::string serviceRequestTopic(const std::string& node_fqn, const std::string& service);
-std::string serviceReplyTopic(const std::string& node_fqn, const std::string& service);
+using ros_dds::ddsTopicName;
+using ros_dds::fullyQualifiedNodeName;
+using ros_dds::kDiscoveryInfoTopic;
+using ros_dds::kParameterEventsTopic;
+using ros_dds::serviceReplyTopic;
+using ros_dds::serviceRequestTopic;
 
 /// The six services every ROS 2 node offers and that `ros2 param` waits for.
 const std::vector<std::string>& parameterServiceNames();
@@ -24,11 +23,5 @@ const std::vector<std::string>& parameterServiceNames();
 /// carries rcl_interfaces/msg/Parameter, "<fqn>/parameter_update_results" cdik_msgs/msg/ParameterUpdateResult.
 std::string parameterUpdatesTopic(const std::string& node_fqn);
 std::string parameterUpdateResultsTopic(const std::string& node_fqn);
-
-/// "/parameter_events": every node's parameter changes (rcl_interfaces/msg/ParameterEvent).
-inline const char* const kParameterEventsTopic = "/parameter_events";
-
-/// The ROS graph topic: no "rt/" prefix.
-inline const char* const kDiscoveryInfoTopic = "ros_discovery_info";
 
 }  // namespace cdik::parameters

@@ -1,6 +1,6 @@
 #pragma once
-// The client side of one ROS 2 service, as an rmw_fastrtps client: a writer on rq/<node>/<service>Request and
-// a reader on rr/<node>/<service>Reply. The request is written with related_sample_identity.writer_guid = the
+// The client side of one ROS 2 service, as an rmw_fastrtps client (cdik's servers and rmw_fastrtps's answer it):
+// a writer on rq/<node>/<service>Request and a reader on rr/<node>/<service>Reply. The request is written with related_sample_identity.writer_guid = the
 // reply reader's GUID (the server echoes it), and the sequence number Fast DDS gave the request identifies
 // the reply.
 
@@ -11,12 +11,11 @@
 #include <optional>
 #include <string>
 
-#include "cdik/parameters/qos_profiles.hpp"
-#include "cdik/parameters/ros_names.hpp"
-#include "dds_entities.hpp"
-#include "endpoint_listeners.hpp"
+#include "cdik/ros_dds/entities.hpp"
+#include "cdik/ros_dds/names.hpp"
+#include "cdik/ros_dds/service_server.hpp"
 
-namespace cdik::parameters::detail {
+namespace cdik::ros_dds {
 
 struct RequesterCounters {
   std::uint64_t replies = 0;
@@ -24,27 +23,27 @@ struct RequesterCounters {
 };
 
 template <typename Service>
-class ServiceRequester {
+class ServiceClient {
  public:
   using Request = typename Service::Request;
   using Response = typename Service::Response;
   using Clock = std::chrono::steady_clock;
 
-  ServiceRequester(DdsEntities& dds, const std::string& node_fqn)
+  ServiceClient(DdsEntities& dds, const std::string& node_fqn)
       : request_topic_(serviceRequestTopic(node_fqn, Service::kName)),
         reply_topic_(serviceReplyTopic(node_fqn, Service::kName)),
-        request_matches_(dds.makeWriterListener<WriterMatchListener>(request_topic_, nullptr)),
-        reply_events_(dds.makeReaderListener<ReaderEventListener>(reply_topic_, nullptr)) {
+        request_matches_(dds.makeWriterListener<WriterWakeListener>(request_topic_, nullptr)),
+        reply_events_(dds.makeReaderListener<ReaderWakeListener>(reply_topic_, nullptr)) {
     // The reader first: a server that matches it before our writer can already answer.
     reply_reader_ =
-        dds.createReader<typename Service::ResponsePubSubType>(reply_topic_, serviceReplyReaderQos(), reply_events_);
-    request_writer_ = dds.createWriter<typename Service::RequestPubSubType>(request_topic_, serviceRequestWriterQos(),
+        dds.createReader<typename Service::ResponsePubSubType>(reply_topic_, "cdik_services_reader", reply_events_);
+    request_writer_ = dds.createWriter<typename Service::RequestPubSubType>(request_topic_, "cdik_services_writer",
                                                                             request_matches_);
   }
 
   /// A server's request reader and reply writer are both matched.
   bool matched() const {
-    return request_matches_->matchedReaders().size() > 0 && reply_events_->matchedWriters().size() > 0;
+    return request_matches_->matched().size() > 0 && reply_events_->matched().size() > 0;
   }
 
   std::optional<Response> call(Request& request, std::chrono::milliseconds timeout, RequesterCounters& counters) {
@@ -79,10 +78,10 @@ class ServiceRequester {
  private:
   std::string request_topic_;
   std::string reply_topic_;
-  WriterMatchListener* request_matches_;  // owned by the DdsEntities, which outlive every entity
-  ReaderEventListener* reply_events_;
+  WriterWakeListener* request_matches_;  // owned by the DdsEntities, which outlive every entity
+  ReaderWakeListener* reply_events_;
   eprosima::fastdds::dds::DataReader* reply_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* request_writer_ = nullptr;
 };
 
-}  // namespace cdik::parameters::detail
+}  // namespace cdik::ros_dds

@@ -7,7 +7,7 @@
 #include <condition_variable>
 #include <mutex>
 
-namespace cdik::parameters::detail {
+namespace cdik::ros_dds {
 
 class WakeSignal {
  public:
@@ -33,4 +33,4 @@ class WakeSignal {
   bool pending_ = false;
 };
 
-}  // namespace cdik::parameters::detail
+}  // namespace cdik::ros_dds

@@ -1,0 +1,81 @@
+#include "cdik/node/command_relay.hpp"
+
+#include <pthread.h>
+
+#include "cdik/node/clock.hpp"
+#include "cdik/node/realtime_setup.hpp"
+
+namespace cdik::node {
+
+namespace {
+
+constexpr std::int64_t kIdleWaitNs = 100'000'000;  // re-check the stop flag this often when no command comes
+
+}  // namespace
+
+CommandRelay::CommandRelay(CommandSink& writer, Eigen::Index dof)
+    : writer_(writer), slot_(Command{core::SceneVector::Zero(dof), core::SceneVector::Zero(dof), 0}) {}
+
+CommandRelay::~CommandRelay() {
+  stop();
+}
+
+void CommandRelay::start(const NodeConfig::Loop& loop) {
+  if (thread_.joinable()) return;
+  // The thread waits for its policy before its first write, as the loop does.
+  thread_ = std::thread([this] {
+    while (go_.load(std::memory_order_acquire) == 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (go_.load() < 0) return;
+    pthread_setname_np(pthread_self(), "cdik-cmd-write");
+    prefaultStack(64 * 1024);
+    run();
+  });
+  try {
+    applyLoopThreadPolicy(thread_, loop);
+  } catch (...) {
+    go_.store(-1, std::memory_order_release);
+    thread_.join();
+    throw;
+  }
+  go_.store(1, std::memory_order_release);
+}
+
+void CommandRelay::stop() {
+  if (!thread_.joinable()) return;
+  stopping_.store(true, std::memory_order_release);
+  wake_.notify();
+  thread_.join();
+  writePending();  // a command handed over after the thread's last look
+}
+
+bool CommandRelay::publishCommand(const core::SceneVector& q, const core::SceneVector& qd,
+                                  std::int64_t stamp_realtime_ns) noexcept {
+  Command& next = slot_.back();
+  next.q = q;
+  next.qd = qd;
+  next.stamp_realtime_ns = stamp_realtime_ns;
+  slot_.publish();
+  wake_.notify();
+  return true;
+}
+
+void CommandRelay::writePending() {
+  if (!slot_.update()) return;
+  const Command& command = slot_.front();
+  if (writer_.publishCommand(command.q, command.qd, command.stamp_realtime_ns)) {
+    written_.fetch_add(1, std::memory_order_relaxed);
+  } else {
+    failed_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void CommandRelay::run() {
+  while (true) {
+    const std::uint32_t seen = wake_.sequence();
+    writePending();
+    if (stopping_.load(std::memory_order_acquire)) return;
+    wake_.waitUntil(seen, monotonicNs() + kIdleWaitNs);
+  }
+}
+
+}  // namespace cdik::node
