@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -102,10 +103,9 @@ struct CdikNode::Impl {
   std::unique_ptr<ConfigMailbox> mailbox;
   LoopInputs inputs;
 
-  // DDS entities (owned by the participant; deleted by deleteParticipant()).
+  // DDS entities: the endpoints owned by `entities`, the participant deleted by teardown() after them.
   fdds::DomainParticipant* participant = nullptr;
-  fdds::Publisher* publisher = nullptr;
-  fdds::Subscriber* subscriber = nullptr;
+  std::unique_ptr<ros_dds::DdsEntities> entities;
   fdds::TypeSupport pose_type{new geometry_msgs::msg::dds_::PoseStamped_PubSubType()};
   fdds::TypeSupport joint_state_type{new sensor_msgs::msg::dds_::JointState_PubSubType()};
   fdds::TypeSupport octomap_type{new octomap_msgs::msg::dds_::Octomap_PubSubType()};
@@ -183,34 +183,47 @@ void CdikNode::Impl::createEntities() {
   const std::string qos_file = dds::resolveQosFile(config.dds.qos_file);
   dds::loadQosFile(qos_file);
   participant = dds::createParticipant(config.dds.domain_id, config.dds.participant_profile, config.node.name);
-  publisher = dds::createPublisher(participant);
-  subscriber = dds::createSubscriber(participant);
+  entities = std::make_unique<ros_dds::DdsEntities>(participant, "cdik node " + config.node.name);
+  // Every endpoint through one owner; the profile named in any failure.
+  auto reader = [&](const std::string& topic, fdds::TypeSupport& type, const std::string& profile,
+                    std::optional<double> deadline, fdds::DataReaderListener* listener, const fdds::StatusMask& mask) {
+    try {
+      fdds::DataReader* created = entities->createReaderOfType(
+          dds::ddsTopicName(topic), type, entities->readerQos(profile, deadline), listener, true, mask);
+      readers.push_back(created);
+      return created;
+    } catch (const std::runtime_error& error) {
+      throw std::runtime_error(std::string(error.what()) + " (reader profile '" + profile + "')");
+    }
+  };
+  auto writer = [&](const std::string& topic, fdds::TypeSupport& type, const fdds::DataWriterQos& qos,
+                    const std::string& profile, fdds::DataWriterListener* listener) {
+    try {
+      fdds::DataWriter* created =
+          entities->createWriterOfType(dds::ddsTopicName(topic), type, qos, listener, true, kWriterMask);
+      writers.push_back(created);
+      return created;
+    } catch (const std::runtime_error& error) {
+      throw std::runtime_error(std::string(error.what()) + " (writer profile '" + profile + "')");
+    }
+  };
 
   const PoseCheckLimits limits{config.input.quaternion_tolerance, config.input.max_pose_age};
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const std::string topic = targetPoseTopic(config, model.chains[c].name);
     pose_intakes.push_back(std::make_unique<PoseIntake>(topic, PoseValidator(scene, model, static_cast<int>(c), limits),
                                                         inputs.targets[c], inputs.wakeup, rejections));
-    fdds::Topic* pose_topic = dds::createRosTopic(participant, topic, pose_type);
     PoseIntake* intake = pose_intakes.back().get();
-    fdds::DataReader* deadline_reader =
-        dds::createReader(subscriber, pose_topic, dds::readerQos(subscriber, config.qos.pose_reader, deadline_s),
-                          config.qos.pose_reader, intake, kReaderMask);
-    intake->setDeadlineReader(deadline_reader);
-    readers.push_back(deadline_reader);
+    intake->setDeadlineReader(reader(topic, pose_type, config.qos.pose_reader, deadline_s, intake, kReaderMask));
     if (!config.qos.pose_reader_any.empty()) {
-      readers.push_back(dds::createReader(subscriber, pose_topic,
-                                          dds::readerQos(subscriber, config.qos.pose_reader_any),
-                                          config.qos.pose_reader_any, intake, kReaderMask));
+      reader(topic, pose_type, config.qos.pose_reader_any, std::nullopt, intake, kReaderMask);
     }
   }
   if (config.state.source == StateSource::kJointStates) {
     joint_state_intake =
         std::make_unique<JointStateIntake>(config.topics.joint_states, joint_names, inputs.joint_state, rejections);
-    readers.push_back(dds::createReader(subscriber,
-                                        dds::createRosTopic(participant, config.topics.joint_states, joint_state_type),
-                                        dds::readerQos(subscriber, config.qos.joint_states_reader),
-                                        config.qos.joint_states_reader, joint_state_intake.get(), kReaderMask));
+    reader(config.topics.joint_states, joint_state_type, config.qos.joint_states_reader, std::nullopt,
+           joint_state_intake.get(), kReaderMask);
   }
   std::vector<std::pair<fdds::DataReader*, std::string>> map_readers;
   if (config.obstacles.enabled) {
@@ -218,40 +231,31 @@ void CdikNode::Impl::createEntities() {
     if (config.topics.octomap_full_enabled) map_topics.push_back(config.topics.octomap_full);
     for (const std::string& topic : map_topics) {
       map_diagnostics.push_back(std::make_unique<ReaderDiagnostics>(topic));
-      fdds::DataReader* reader =
-          dds::createReader(subscriber, dds::createRosTopic(participant, topic, octomap_type),
-                            dds::readerQos(subscriber, config.qos.obstacle_reader), config.qos.obstacle_reader,
-                            map_diagnostics.back().get(), kMapReaderMask);
-      readers.push_back(reader);
-      map_readers.emplace_back(reader, topic);
+      map_readers.emplace_back(reader(topic, octomap_type, config.qos.obstacle_reader, std::nullopt,
+                                      map_diagnostics.back().get(), kMapReaderMask),
+                               topic);
     }
   }
 
   command_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.joint_command);
-  const fdds::DataWriterQos command_qos = dds::writerQos(publisher, config.qos.command_writer, deadline_s);
+  const fdds::DataWriterQos command_qos = entities->writerQos(config.qos.command_writer, deadline_s);
   if (command_qos.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS && !config.command.writer_thread) {
     throw NodeConfigError(config.source +
                           ": command.writer_thread = false with qos.command_writer = " + config.qos.command_writer +
                           ", a RELIABLE profile: Fast DDS's reliable write() allocates, which must not run on the "
                           "loop; allowed: writer_thread true, or a BEST_EFFORT profile such as cdik_command_writer");
   }
-  command_writer =
-      dds::createWriter(publisher, dds::createRosTopic(participant, config.topics.joint_command, joint_state_type),
-                        command_qos, config.qos.command_writer, command_diagnostics.get(), kWriterMask);
-  writers.push_back(command_writer);
+  command_writer = writer(config.topics.joint_command, joint_state_type, command_qos, config.qos.command_writer,
+                          command_diagnostics.get());
   if (config.controller_output.enabled) {
     controller_diagnostics = std::make_unique<WriterDiagnostics>(config.controller_output.topic);
-    controller_writer =
-        dds::createWriter(publisher, dds::createRosTopic(participant, config.controller_output.topic, multi_array_type),
-                          dds::writerQos(publisher, config.qos.controller_writer, deadline_s),
-                          config.qos.controller_writer, controller_diagnostics.get(), kWriterMask);
-    writers.push_back(controller_writer);
+    controller_writer = writer(config.controller_output.topic, multi_array_type,
+                               entities->writerQos(config.qos.controller_writer, deadline_s),
+                               config.qos.controller_writer, controller_diagnostics.get());
   }
   status_diagnostics = std::make_unique<WriterDiagnostics>(config.topics.status);
-  status_writer = dds::createWriter(publisher, dds::createRosTopic(participant, config.topics.status, status_type),
-                                    dds::writerQos(publisher, config.qos.status_writer), config.qos.status_writer,
-                                    status_diagnostics.get(), kWriterMask);
-  writers.push_back(status_writer);
+  status_writer = writer(config.topics.status, status_type, entities->writerQos(config.qos.status_writer),
+                         config.qos.status_writer, status_diagnostics.get());
 
   command_sink = std::make_unique<CommandWriter>(command_writer, controller_writer, joint_names,
                                                  config.controller_output.interface);
@@ -277,6 +281,7 @@ void CdikNode::Impl::createEntities() {
 
 void CdikNode::Impl::teardown() {
   if (map_intake) map_intake->stop();
+  entities.reset();  // every endpoint, in reverse order of creation
   dds::deleteParticipant(participant);
   participant = nullptr;
 }

@@ -57,7 +57,9 @@ TEST(LatestValueSlot, ConcurrentValuesAreNeverTornAndNeverGoBack) {
   std::uint64_t seen = 0;
   std::uint64_t torn = 0;
   std::thread consumer([&] {
-    while (!done.load()) {
+    // Until the producers are done and the last value is taken: on a loaded host the consumer may not run at all
+    // while they do, and must still see the final value.
+    while (!done.load() || slot.hasFresh()) {
       if (slot.update()) {
         ++seen;
         if (slot.front().a != slot.front().b) ++torn;

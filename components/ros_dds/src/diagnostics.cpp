@@ -139,18 +139,18 @@ void WriterDiagnostics::on_publication_matched(fdds::DataWriter*, const fdds::Pu
 
 void WriterDiagnostics::on_offered_incompatible_qos(fdds::DataWriter*,
                                                     const fdds::OfferedIncompatibleQosStatus& status) {
-  spdlog::warn("{}: a reader was not matched: incompatible {} QoS (qos/README.md says what a ROS 2 subscriber must use)",
-               topic_, qosPolicyName(status.last_policy_id));
+  spdlog::warn(
+      "{}: a reader was not matched: incompatible {} QoS (qos/README.md says what a ROS 2 subscriber must use)", topic_,
+      qosPolicyName(status.last_policy_id));
 }
 
-void WriterDiagnostics::on_offered_deadline_missed(fdds::DataWriter*,
-                                                   const fdds::OfferedDeadlineMissedStatus& status) {
+void WriterDiagnostics::on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& status) {
   deadline_misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
 }
 
 fdds::StatusMask WriterDiagnostics::mask() {
-  return fdds::StatusMask::publication_matched() << fdds::StatusMask::offered_deadline_missed()
-                                                 << fdds::StatusMask::offered_incompatible_qos();
+  return fdds::StatusMask::publication_matched()
+         << fdds::StatusMask::offered_deadline_missed() << fdds::StatusMask::offered_incompatible_qos();
 }
 
 }  // namespace cdik::ros_dds

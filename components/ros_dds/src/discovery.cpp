@@ -58,13 +58,13 @@ Vendor ParticipantDiscovery::vendorOf(const GuidPrefix_t& participant) const {
   return found == vendors_.end() ? Vendor::kUnknown : found->second;
 }
 
-int ParticipantDiscovery::addGraphObserver(std::function<void(const GraphPeer&)> observer) {
+int ParticipantDiscovery::addGraphObserver(const std::function<void(const GraphPeer&)>& observer) {
   std::vector<GraphPeer> seen;
   int id = 0;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     id = next_observer_++;
-    observers_[id] = observer;
+    observers_[id] = observer;  // first: a peer discovered from now on is not missed (seen twice is harmless)
     seen = graph_peers_;
   }
   for (const GraphPeer& peer : seen) observer(peer);

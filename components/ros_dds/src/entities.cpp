@@ -73,8 +73,8 @@ fdds::DataWriter* createWriter(fdds::Publisher* publisher, fdds::Topic* topic, c
   fdds::DataWriter* writer =
       publisher->create_datawriter(topic, withTypeHash(qos, topic->get_type_name()), listener, mask);
   if (writer == nullptr) {
-    throw std::runtime_error("cannot create the DDS writer of " + topic->get_name() + " (" +
-                             topic->get_type_name() + ") with profile '" + profile + "'");
+    throw std::runtime_error("cannot create the DDS writer of " + topic->get_name() + " (" + topic->get_type_name() +
+                             ") with profile '" + profile + "'");
   }
   return writer;
 }
@@ -85,8 +85,8 @@ fdds::DataReader* createReader(fdds::Subscriber* subscriber, fdds::Topic* topic,
   fdds::DataReader* reader =
       subscriber->create_datareader(topic, withTypeHash(qos, topic->get_type_name()), listener, mask);
   if (reader == nullptr) {
-    throw std::runtime_error("cannot create the DDS reader of " + topic->get_name() + " (" +
-                             topic->get_type_name() + ") with profile '" + profile + "'");
+    throw std::runtime_error("cannot create the DDS reader of " + topic->get_name() + " (" + topic->get_type_name() +
+                             ") with profile '" + profile + "'");
   }
   return reader;
 }
@@ -104,8 +104,8 @@ void DdsEntities::fail(const std::string& what) const {
   throw std::runtime_error(owner_ + ": " + what);
 }
 
-std::string DdsEntities::registerType(fdds::TypeSupport type) {
-  const std::string name = type.get_type_name();
+std::string DdsEntities::registerType(const fdds::TypeSupport& type) {
+  std::string name = type.get_type_name();
   // Another component of the same participant may have registered it already: that is the same type.
   if (!participant_->find_type(name).empty()) return name;
   if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) fail("cannot register type " + name);
@@ -145,35 +145,35 @@ fdds::Subscriber* DdsEntities::subscriber() {
   return subscriber_;
 }
 
-fdds::DataWriterQos DdsEntities::writerQos(const std::string& profile) {
-  return ros_dds::writerQos(publisher(), profile);
+fdds::DataWriterQos DdsEntities::writerQos(const std::string& profile, std::optional<double> deadline_s) {
+  return ros_dds::writerQos(publisher(), profile, deadline_s);
 }
 
-fdds::DataReaderQos DdsEntities::readerQos(const std::string& profile) {
-  return ros_dds::readerQos(subscriber(), profile);
+fdds::DataReaderQos DdsEntities::readerQos(const std::string& profile, std::optional<double> deadline_s) {
+  return ros_dds::readerQos(subscriber(), profile, deadline_s);
 }
 
-fdds::DataWriter* DdsEntities::createWriterOfType(const std::string& topic_name, fdds::TypeSupport type,
+fdds::DataWriter* DdsEntities::createWriterOfType(const std::string& topic_name, const fdds::TypeSupport& type,
                                                   const fdds::DataWriterQos& qos, fdds::DataWriterListener* listener,
-                                                  bool announce_type_hash) {
+                                                  bool announce_type_hash, const fdds::StatusMask& mask) {
   const std::string type_name = registerType(type);
   fdds::Topic* writer_topic = topic(topic_name, type_name);
   fdds::DataWriter* writer =
       publisher()->create_datawriter(writer_topic, announce_type_hash ? withTypeHash(qos, type_name) : qos, listener,
-                                     listener ? fdds::StatusMask::all() : fdds::StatusMask::none());
+                                     listener ? mask : fdds::StatusMask::none());
   if (!writer) fail("cannot create a DataWriter on " + topic_name + " (" + type_name + ")");
   writers_.push_back(writer);
   return writer;
 }
 
-fdds::DataReader* DdsEntities::createReaderOfType(const std::string& topic_name, fdds::TypeSupport type,
+fdds::DataReader* DdsEntities::createReaderOfType(const std::string& topic_name, const fdds::TypeSupport& type,
                                                   const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener,
-                                                  bool announce_type_hash) {
+                                                  bool announce_type_hash, const fdds::StatusMask& mask) {
   const std::string type_name = registerType(type);
   fdds::Topic* reader_topic = topic(topic_name, type_name);
   fdds::DataReader* reader =
-      subscriber()->create_datareader(reader_topic, announce_type_hash ? withTypeHash(qos, type_name) : qos,
-                                      listener, listener ? fdds::StatusMask::all() : fdds::StatusMask::none());
+      subscriber()->create_datareader(reader_topic, announce_type_hash ? withTypeHash(qos, type_name) : qos, listener,
+                                      listener ? mask : fdds::StatusMask::none());
   if (!reader) fail("cannot create a DataReader on " + topic_name + " (" + type_name + ")");
   readers_.push_back(reader);
   return reader;

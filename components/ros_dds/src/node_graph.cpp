@@ -96,7 +96,7 @@ struct NodeGraphAnnouncer::Impl {
   void createWriter() {
     if (layout == RosDistro::kJazzy) {
       writer = dds.createWriter<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType>(kDiscoveryInfoTopic,
-                                                                                             kDiscoveryInfoProfile);
+                                                                                               kDiscoveryInfoProfile);
       return;
     }
     // Humble's layout under the one ROS type name; Humble knows no type hashes, so none is announced.
@@ -111,15 +111,15 @@ struct NodeGraphAnnouncer::Impl {
     const GUID_t participant = dds.participant()->guid();
     bool written = false;
     if (layout == RosDistro::kJazzy) {
-      auto info = buildInfo<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_,
-                            rmw_dds_common::msg::dds_::NodeEntitiesInfo_, rmw_dds_common::msg::dds_::Gid_>(
-          participant, node_namespace, node_name, readers, writers);
+      auto info =
+          buildInfo<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_, rmw_dds_common::msg::dds_::NodeEntitiesInfo_,
+                    rmw_dds_common::msg::dds_::Gid_>(participant, node_namespace, node_name, readers, writers);
       written = writer->write(&info);
     } else {
-      auto info = buildInfo<rmw_dds_common_humble::msg::dds_::ParticipantEntitiesInfo_,
-                            rmw_dds_common_humble::msg::dds_::NodeEntitiesInfo_,
-                            rmw_dds_common_humble::msg::dds_::Gid_>(participant, node_namespace, node_name, readers,
-                                                                     writers);
+      auto info =
+          buildInfo<rmw_dds_common_humble::msg::dds_::ParticipantEntitiesInfo_,
+                    rmw_dds_common_humble::msg::dds_::NodeEntitiesInfo_, rmw_dds_common_humble::msg::dds_::Gid_>(
+              participant, node_namespace, node_name, readers, writers);
       written = writer->write(&info);
     }
     if (!written) spdlog::error("{}: writing ros_discovery_info failed", node_name);
@@ -141,8 +141,8 @@ struct NodeGraphAnnouncer::Impl {
       spdlog::warn(
           "ROS 2 peers of both graph layouts on this domain (Humble's 24-byte and Iron-or-later's 16-byte Gid in "
           "ros_discovery_info, participant {} is {}): {} stays announced in the {} layout; set ros.distro to choose",
-          formatGuid(GUID_t(peer.participant, eprosima::fastrtps::rtps::c_EntityId_RTPSParticipant)),
-          toString(seen), node_name, toString(wanted));
+          formatGuid(GUID_t(peer.participant, eprosima::fastrtps::rtps::c_EntityId_RTPSParticipant)), toString(seen),
+          node_name, toString(wanted));
     }
   }
 

@@ -92,8 +92,8 @@ fdds::DomainParticipant* createParticipant(int domain_id, const std::string& pro
   fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<fdds::DomainId_t>(domain_id), qos, discovery.get(), fdds::StatusMask::none());
   if (participant == nullptr) {
-    throw std::runtime_error("cannot create the DDS participant '" + name + "' on domain " +
-                             std::to_string(domain_id) + " with profile '" + profile + "'");
+    throw std::runtime_error("cannot create the DDS participant '" + name + "' on domain " + std::to_string(domain_id) +
+                             " with profile '" + profile + "'");
   }
   detail::registerDiscovery(participant, discovery.release());
   return participant;

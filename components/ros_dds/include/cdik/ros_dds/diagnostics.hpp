@@ -5,11 +5,11 @@
 // are tracked from the matched-status callbacks, as rmw_fastrtps does for its services) and count deadline
 // misses. Owners derive from them to add their own callbacks.
 
+#include <fastdds/rtps/common/Guid.h>
+#include <fastrtps/types/TypesBase.h>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/rtps/common/Guid.h>
-#include <fastrtps/types/TypesBase.h>
 
 #include <atomic>
 #include <cstdint>

@@ -7,9 +7,9 @@
 // createParticipant() installs it as the participant's listener, so nothing discovered is missed; discoveryOf()
 // finds it. Thread-safe; observers are called on Fast DDS's discovery thread and must only take note.
 
+#include <fastdds/rtps/common/Guid.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/rtps/common/Guid.h>
 
 #include <functional>
 #include <map>
@@ -39,7 +39,7 @@ class ParticipantDiscovery final : public eprosima::fastdds::dds::DomainParticip
 
   /// Calls `observer` for every graph peer seen so far and for each one discovered later. Returns an id for
   /// removeGraphObserver(), which must be called before the observer's captures die.
-  int addGraphObserver(std::function<void(const GraphPeer&)> observer);
+  int addGraphObserver(const std::function<void(const GraphPeer&)>& observer);
   void removeGraphObserver(int id);
 
  private:

@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -71,23 +72,27 @@ class DdsEntities {
 
   /// With a type support of the caller's (e.g. registered under another name than its own, node_graph.hpp).
   /// `announce_type_hash` false: no type hash in USER_DATA (a layout whose hash is not its name's, Humble's graph).
-  eprosima::fastdds::dds::DataWriter* createWriterOfType(const std::string& dds_topic,
-                                                         eprosima::fastdds::dds::TypeSupport type,
-                                                         const eprosima::fastdds::dds::DataWriterQos& qos,
-                                                         eprosima::fastdds::dds::DataWriterListener* listener,
-                                                         bool announce_type_hash = true);
-  eprosima::fastdds::dds::DataReader* createReaderOfType(const std::string& dds_topic,
-                                                         eprosima::fastdds::dds::TypeSupport type,
-                                                         const eprosima::fastdds::dds::DataReaderQos& qos,
-                                                         eprosima::fastdds::dds::DataReaderListener* listener,
-                                                         bool announce_type_hash = true);
+  /// `mask`: the statuses the listener gets (none without a listener).
+  eprosima::fastdds::dds::DataWriter* createWriterOfType(
+      const std::string& dds_topic, const eprosima::fastdds::dds::TypeSupport& type,
+      const eprosima::fastdds::dds::DataWriterQos& qos, eprosima::fastdds::dds::DataWriterListener* listener,
+      bool announce_type_hash = true,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
+  eprosima::fastdds::dds::DataReader* createReaderOfType(
+      const std::string& dds_topic, const eprosima::fastdds::dds::TypeSupport& type,
+      const eprosima::fastdds::dds::DataReaderQos& qos, eprosima::fastdds::dds::DataReaderListener* listener,
+      bool announce_type_hash = true,
+      const eprosima::fastdds::dds::StatusMask& mask = eprosima::fastdds::dds::StatusMask::all());
 
   /// Deletes one writer and, when nothing else uses them, its topic and type (to re-create it with another
   /// type of the same name).
   void deleteWriter(eprosima::fastdds::dds::DataWriter* writer);
 
-  eprosima::fastdds::dds::DataWriterQos writerQos(const std::string& profile);
-  eprosima::fastdds::dds::DataReaderQos readerQos(const std::string& profile);
+  /// A profile's QoS (qos.hpp: XCDR1; `deadline_s` replaces a finite deadline).
+  eprosima::fastdds::dds::DataWriterQos writerQos(const std::string& profile,
+                                                  std::optional<double> deadline_s = std::nullopt);
+  eprosima::fastdds::dds::DataReaderQos readerQos(const std::string& profile,
+                                                  std::optional<double> deadline_s = std::nullopt);
 
   /// A listener that lives as long as these entities: it is destroyed only after every entity is deleted,
   /// so no Fast DDS thread can call into a destroyed listener, not even when a later creation throws.
@@ -108,7 +113,7 @@ class DdsEntities {
   void deleteAll();
 
  private:
-  std::string registerType(eprosima::fastdds::dds::TypeSupport type);
+  std::string registerType(const eprosima::fastdds::dds::TypeSupport& type);
   eprosima::fastdds::dds::Topic* topic(const std::string& name, const std::string& type_name);
   eprosima::fastdds::dds::Publisher* publisher();
   eprosima::fastdds::dds::Subscriber* subscriber();

@@ -14,8 +14,8 @@
 //
 // Thread-safe: entities may be added from any thread; each change republishes the whole sample.
 
-#include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/rtps/common/Guid.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
 
 #include <memory>
 #include <string>

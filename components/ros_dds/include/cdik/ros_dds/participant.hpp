@@ -12,8 +12,7 @@ namespace cdik::ros_dds {
 
 /// Throws std::runtime_error when the profile is unknown, names an unknown transport, or creation fails.
 eprosima::fastdds::dds::DomainParticipant* createParticipant(int domain_id, const std::string& profile,
-                                                             const std::string& name,
-                                                             const std::string& enclave = "/");
+                                                             const std::string& name, const std::string& enclave = "/");
 
 /// The profile's participant QoS with its transports applied and the ROS 2 USER_DATA set (what
 /// createParticipant() uses; for callers that adjust it further).

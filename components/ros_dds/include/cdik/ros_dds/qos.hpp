@@ -4,11 +4,11 @@
 // ros2_services_*, ros2_parameter_events_*, ros2_discovery_info_*, and cdik's parameter-server variants),
 // which are always loaded first. Every QoS handed out declares XCDR1 (plain CDR), as ROS 2 peers expect.
 
+#include <fastrtps/rtps/common/Time_t.h>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastrtps/rtps/common/Time_t.h>
 
 #include <optional>
 #include <string>

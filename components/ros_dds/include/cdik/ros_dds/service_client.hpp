@@ -1,8 +1,8 @@
 #pragma once
 // The client side of one ROS 2 service, as an rmw_fastrtps client (cdik's servers and rmw_fastrtps's answer it):
-// a writer on rq/<node>/<service>Request and a reader on rr/<node>/<service>Reply. The request is written with related_sample_identity.writer_guid = the
-// reply reader's GUID (the server echoes it), and the sequence number Fast DDS gave the request identifies
-// the reply.
+// a writer on rq/<node>/<service>Request and a reader on rr/<node>/<service>Reply. The request is written with
+// related_sample_identity.writer_guid = the reply reader's GUID (the server echoes it), and the sequence number Fast
+// DDS gave the request identifies the reply.
 
 #include <fastdds/rtps/common/WriteParams.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -37,14 +37,12 @@ class ServiceClient {
     // The reader first: a server that matches it before our writer can already answer.
     reply_reader_ =
         dds.createReader<typename Service::ResponsePubSubType>(reply_topic_, "cdik_services_reader", reply_events_);
-    request_writer_ = dds.createWriter<typename Service::RequestPubSubType>(request_topic_, "cdik_services_writer",
-                                                                            request_matches_);
+    request_writer_ =
+        dds.createWriter<typename Service::RequestPubSubType>(request_topic_, "cdik_services_writer", request_matches_);
   }
 
   /// A server's request reader and reply writer are both matched.
-  bool matched() const {
-    return request_matches_->matched().size() > 0 && reply_events_->matched().size() > 0;
-  }
+  bool matched() const { return request_matches_->matched().size() > 0 && reply_events_->matched().size() > 0; }
 
   std::optional<Response> call(Request& request, std::chrono::milliseconds timeout, RequesterCounters& counters) {
     eprosima::fastrtps::rtps::WriteParams params;

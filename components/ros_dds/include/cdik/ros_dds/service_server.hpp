@@ -15,9 +15,9 @@
 // requester's writer GUID is known, any reader of the requester's participant; after `match_timeout` it is
 // written anyway.
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/rtps/common/WriteParams.h>
 #include <spdlog/spdlog.h>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <chrono>
 #include <deque>
@@ -38,7 +38,8 @@ namespace cdik::ros_dds {
 /// Wakes a worker on new data and on matches (service endpoints log matches at debug level).
 class ReaderWakeListener final : public ReaderDiagnostics {
  public:
-  ReaderWakeListener(std::string topic, WakeSignal* wake) : ReaderDiagnostics(std::move(topic), MatchLogLevel::kDebug), wake_(wake) {}
+  ReaderWakeListener(std::string topic, WakeSignal* wake)
+      : ReaderDiagnostics(std::move(topic), MatchLogLevel::kDebug), wake_(wake) {}
   void on_data_available(eprosima::fastdds::dds::DataReader*) override {
     if (wake_) wake_->notify();
   }
@@ -54,7 +55,8 @@ class ReaderWakeListener final : public ReaderDiagnostics {
 
 class WriterWakeListener final : public WriterDiagnostics {
  public:
-  WriterWakeListener(std::string topic, WakeSignal* wake) : WriterDiagnostics(std::move(topic), MatchLogLevel::kDebug), wake_(wake) {}
+  WriterWakeListener(std::string topic, WakeSignal* wake)
+      : WriterDiagnostics(std::move(topic), MatchLogLevel::kDebug), wake_(wake) {}
 
  protected:
   void onMatchChanged() override {
@@ -88,14 +90,14 @@ class ServiceServer {
     typename Service::RequestPubSubType request_type;
     typename Service::ResponsePubSubType response_type;
     // Room for the Cyclone header (16 bytes) on top of the generated type's bound.
-    request_reader_ = dds.createReaderOfType(
-        request_topic_,
-        eprosima::fastdds::dds::TypeSupport(new RawPayloadPubSubType(request_type.getName(), request_type.m_typeSize + 16)),
-        dds.readerQos(reader_profile), request_events_);
-    reply_writer_ = dds.createWriterOfType(
-        reply_topic_,
-        eprosima::fastdds::dds::TypeSupport(new RawPayloadPubSubType(response_type.getName(), response_type.m_typeSize + 16)),
-        dds.writerQos(writer_profile), reply_matches_);
+    request_reader_ = dds.createReaderOfType(request_topic_,
+                                             eprosima::fastdds::dds::TypeSupport(new RawPayloadPubSubType(
+                                                 request_type.getName(), request_type.m_typeSize + 16)),
+                                             dds.readerQos(reader_profile), request_events_);
+    reply_writer_ = dds.createWriterOfType(reply_topic_,
+                                           eprosima::fastdds::dds::TypeSupport(new RawPayloadPubSubType(
+                                               response_type.getName(), response_type.m_typeSize + 16)),
+                                           dds.writerQos(writer_profile), reply_matches_);
   }
 
   /// Answers every request received so far and writes the replies whose reader is ready (or whose wait ran out).
