@@ -7,8 +7,14 @@ them is, on the wire, a ROS 2 node (../shared/NOTES-ros2-wire.md). Written from 
 from cdik's IDL files: the wire test compares cdik's C++ encoding with this one. cdik's own types (cdik_msgs) are
 at the end; test_types_match_idl.py checks them (and these) against idl/ field by field.
 
+Services: the request and response types carry rmw_cyclonedds's request header (WITH_REQUEST_HEADER), and
+ServiceClient is a client as rmw_cyclonedds makes one (it picks its replies by that header): the one emulation of
+an rmw_cyclonedds client for every Python peer.
+
 QoS: the ROS 2 profiles (rclpy/rclcpp presets) with XCDR1, as rmw_cyclonedds sets them.
 """
+import itertools
+import time
 from dataclasses import dataclass, field
 
 import cyclonedds.idl.annotations as annotate
@@ -16,6 +22,9 @@ from cyclonedds.core import Policy, Qos
 from cyclonedds.idl import IdlStruct
 from cyclonedds.idl.types import (array, bounded_str, byte, float64, int8, int32, int64, sequence, uint8, uint32,
                                    uint64)
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader, InvalidSample
+from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 
 
@@ -170,28 +179,51 @@ class SetParametersResult(IdlStruct, typename=ros_type("rcl_interfaces/msg/SetPa
     reason: str = ""
 
 
+# rcl_interfaces/srv/SetParameters and GetParameters in rmw_cyclonedds's service layout. rmw_cyclonedds puts a
+# 16-byte header {uint64 guid; int64 seq} (its cdds_request_header_t, member names included) between the CDR
+# encapsulation and every request, and its servers echo it in front of the response (../shared/NOTES-ros2-wire.md,
+# "Parameters and services"); cdik's service server reads that layout from every Cyclone DDS writer
+# (components/ros_dds/include/cdik/ros_dds/service_server.hpp). An @final struct whose first two members are the
+# header, under the service type's own DDS name, is exactly those bytes: a Cyclone DDS participant using these
+# types is an rmw_cyclonedds client on the wire. The plain rmw_fastrtps layout is not defined: it needs the
+# writer to set related_sample_identity, which Cyclone cannot, so no Python peer has a use for it. These are wire
+# layouts rather than ROS types (idl/ has no struct with the header), so test_types_match_idl.py checks each type
+# of WITH_REQUEST_HEADER as the header followed by the members of the idl/ struct of its name.
 @dataclass
 @annotate.final
-class SetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Request_"):
+class SetParametersRequestWithHeader(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Request_"):
+    guid: uint64 = 0
+    seq: int64 = 0
     parameters: sequence[Parameter] = field(default_factory=list)
 
 
 @dataclass
 @annotate.final
-class SetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Response_"):
+class SetParametersResponseWithHeader(IdlStruct, typename="rcl_interfaces::srv::dds_::SetParameters_Response_"):
+    guid: uint64 = 0
+    seq: int64 = 0
     results: sequence[SetParametersResult] = field(default_factory=list)
 
 
 @dataclass
 @annotate.final
-class GetParametersRequest(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+class GetParametersRequestWithHeader(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Request_"):
+    guid: uint64 = 0
+    seq: int64 = 0
     names: sequence[str] = field(default_factory=list)
 
 
 @dataclass
 @annotate.final
-class GetParametersResponse(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+class GetParametersResponseWithHeader(IdlStruct, typename="rcl_interfaces::srv::dds_::GetParameters_Response_"):
+    guid: uint64 = 0
+    seq: int64 = 0
     values: sequence[ParameterValue] = field(default_factory=list)
+
+
+# The types above whose first two members are rmw_cyclonedds's request header (see test_types_match_idl.py).
+WITH_REQUEST_HEADER = (SetParametersRequestWithHeader, SetParametersResponseWithHeader,
+                       GetParametersRequestWithHeader, GetParametersResponseWithHeader)
 
 
 def double_parameter(name, value):
@@ -322,3 +354,72 @@ def parameter_events_qos():
 def services_qos():
     """rmw_qos_profile_services_default: RELIABLE, VOLATILE, KEEP_LAST 10."""
     return default_qos(10)
+
+
+# --- A ROS 2 service client as rmw_cyclonedds makes one ------------------------------------------------------
+
+# rmw_cyclonedds numbers the requests of all clients of a process from one counter, starting at 1.
+_next_request_sequence = itertools.count(1)
+
+
+class ServiceClient:
+    """A client of service `service` of node `node_fqn`, on the wire as rmw_cyclonedds's (rmw_node.cpp,
+    rmw_send_request / rmw_take_response): a request writer on rq/<node>/<service>Request and a reply reader on
+    rr/<node>/<service>Reply, services QoS, the types of WITH_REQUEST_HEADER. Every request carries {guid, seq}:
+    the guid is the request writer's instance handle unless one is given; seq counts the process's requests from
+    1, so clients of different processes use the same numbers and only the guid tells them apart. Every client's
+    reader receives every reply of the service, so a reply is this client's only when its header echoes this
+    guid (rmw_take_response's filter) and the sequence number of the request waited for (what rclpy matches to
+    the pending call). Any other reply is taken off the reader and dropped, as there, and kept in `not_taken` so
+    that tests can see what was refused. cdik writes its replies to rmw_fastrtps clients of the same service
+    (plain, no header) on the same reply writer, so they reach this reader too: Cyclone DDS itself drops those
+    that do not parse as this layout (it logs "deserialization ... failed"), and one that happens to parse
+    carries a header no client sent."""
+
+    def __init__(self, participant, node_fqn, service, request_type, response_type, guid=None,
+                 sequence_numbers=None):
+        assert request_type in WITH_REQUEST_HEADER and response_type in WITH_REQUEST_HEADER
+        prefix = node_fqn.strip("/")
+        self.request_type = request_type
+        self.writer = DataWriter(participant, Topic(participant, f"rq/{prefix}/{service}Request", request_type),
+                                 qos=services_qos())
+        self.reader = DataReader(participant, Topic(participant, f"rr/{prefix}/{service}Reply", response_type),
+                                 qos=services_qos())
+        # The Python binding reports the (uint64) instance handle as a signed int: as bits, it is the same guid.
+        self.guid = self.writer.instance_handle % 2**64 if guid is None else guid
+        # rmw_cyclonedds's process-wide counter; a test that stands for several processes gives each its own.
+        self.sequence_numbers = _next_request_sequence if sequence_numbers is None else sequence_numbers
+        self.not_taken = []
+
+    def matched(self):
+        """True once both endpoints have matched the server's (its reply waits for its own writer's match)."""
+        return (self.writer.get_publication_matched_status().current_count > 0 and
+                self.reader.get_subscription_matched_status().current_count > 0)
+
+    def send(self, **fields):
+        """Writes one request (the ROS fields as keywords); returns its sequence number."""
+        seq = next(self.sequence_numbers)
+        self.writer.write(self.request_type(guid=self.guid, seq=seq, **fields))
+        return seq
+
+    def take_reply(self, seq, timeout_s, idle=None):
+        """The reply to request `seq`, None when none came within timeout_s. `idle` runs between polls."""
+        deadline = time.monotonic() + timeout_s
+        mine = None
+        while mine is None and time.monotonic() < deadline:
+            for sample in self.reader.take(N=16):
+                if isinstance(sample, InvalidSample):
+                    continue  # an instance-state notice (e.g. the server's writer went away), not a reply
+                if mine is None and sample.guid == self.guid and sample.seq == seq:
+                    mine = sample
+                else:
+                    self.not_taken.append(sample)
+            if mine is None:
+                if idle is not None:
+                    idle()
+                time.sleep(0.002)
+        return mine
+
+    def call(self, timeout_s, **fields):
+        """send() and take_reply(): the reply, or None."""
+        return self.take_reply(self.send(**fields), timeout_s)

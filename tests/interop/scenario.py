@@ -5,7 +5,8 @@ cdik_node and five Python ROS 2-style nodes on Cyclone DDS (nodes/), each its ow
   and published as octomap_server would), then the node (scene: ur10e_box *without* its box primitive, so the
   only box is the map from Python), command listener, operator (the paper's circumnavigation, 125 Hz).
 The operator starts once the node uses the map; the clearance changes mid-run, first through the parameter topic,
-then through the service topics. What Python received is then checked (check_scenario).
+then through the service topics (as an rmw_cyclonedds client: the request header in the payload). What Python
+received is then checked (check_scenario).
 
 A "host" is a way to start processes: on this host, or inside a network namespace (`ip netns exec`).
 """
@@ -327,6 +328,13 @@ def check_scenario(result, report, box_scenario=True):
     assert len(params["changes"]) == len(changes), params
     for change in params["changes"]:
         assert change["accepted"], change
+    # The service change went as an rmw_cyclonedds client's: its reply echoed the request header (the only reply
+    # the parameter node takes), and no reply with another header came (the node is the only client).
+    service = [c for c in params["changes"] if c["way"] == "service"]
+    report["service reply headers (guid, seq)"] = [c["reply_header"] for c in service]
+    for change in service:
+        assert change["reply_header"] == change["request_header"], change
+        assert change["replies_refused"] == 0, change
     # The start-up event is VOLATILE and written as soon as cdik's side has matched a reader; a Cyclone reader
     # that learns of the writer a moment later never sees it (as with any ROS node's start-up event), so it is
     # checked when it arrived, and the events of the changes always.

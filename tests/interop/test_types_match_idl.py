@@ -3,7 +3,8 @@
 ros2_types.py is written from the ROS message definitions, independently of idl/. A @final struct whose members
 differ on the two sides does not match on the wire (or decodes garbage), so a drift on either side (a field added
 to cdik_msgs/Status, a ROS type written wrongly) fails here, by name, instead of as a silent non-match in the
-process tests.
+process tests. The service types with rmw_cyclonedds's request header are checked as that header followed by
+the idl/ struct (see REQUEST_HEADER).
 """
 import os
 import re
@@ -85,16 +86,38 @@ def normalise_python(hint):
     raise AssertionError(f"unknown annotation {hint!r}")
 
 
+# rmw_cyclonedds's request header, in the normal form: the first two members of each type of
+# ros2_types.WITH_REQUEST_HEADER. Those types are a wire layout of the service types (the header, then the ROS
+# fields, under the service type's DDS name), not a ROS type, so idl/ has no struct equal to them; they are checked
+# as this header followed by the idl/ struct of their name. Only the registry exempts a type from the plain
+# comparison: a header type missing from it fails there (its first members are not in idl/).
+REQUEST_HEADER = [("guid", "uint64"), ("seq", "int64")]
+
 PYTHON_TYPES = [c for c in vars(ros2_types).values()
                 if isinstance(c, type) and issubclass(c, IdlStruct) and c is not IdlStruct]
+PLAIN_TYPES = [c for c in PYTHON_TYPES if c not in ros2_types.WITH_REQUEST_HEADER]
 
 
-@pytest.mark.parametrize("python_type", PYTHON_TYPES, ids=lambda c: c.__name__)
-def test_python_type_equals_idl(python_type):
+def members_and_idl(python_type):
+    """(the Python type's members in the normal form, the idl/ struct of its DDS name)."""
     structs = idl_structs()
     name = python_type.__idl_typename__.replace(".", "::")
     assert name in structs, f"{name}: no such struct in idl/ (known: {sorted(structs)})"
-    hints = typing.get_type_hints(python_type, include_extras=True)
-    python_members = [(member, normalise_python(hint)) for member, hint in hints.items()]
-    assert python_members == structs[name], f"{name}: tests/interop/ros2_types.py differs from idl/"
     assert python_type.__idl_annotations__.get("extensibility") == "final", f"{name} must be @final"
+    hints = typing.get_type_hints(python_type, include_extras=True)
+    return [(member, normalise_python(hint)) for member, hint in hints.items()], structs[name]
+
+
+@pytest.mark.parametrize("python_type", PLAIN_TYPES, ids=lambda c: c.__name__)
+def test_python_type_equals_idl(python_type):
+    python_members, idl_members = members_and_idl(python_type)
+    assert python_members == idl_members, f"{python_type.__name__}: tests/interop/ros2_types.py differs from idl/"
+
+
+@pytest.mark.parametrize("python_type", ros2_types.WITH_REQUEST_HEADER, ids=lambda c: c.__name__)
+def test_service_type_with_header_is_the_header_then_the_idl(python_type):
+    assert python_type in PYTHON_TYPES, f"{python_type.__name__} is not an IdlStruct of ros2_types.py"
+    assert "::srv::dds_::" in python_type.__idl_typename__, "only service types carry the request header"
+    python_members, idl_members = members_and_idl(python_type)
+    assert python_members[:2] == REQUEST_HEADER, f"{python_type.__name__}: not rmw_cyclonedds's request header"
+    assert python_members[2:] == idl_members, f"{python_type.__name__}: the fields after the header differ from idl/"

@@ -1,7 +1,9 @@
 """A Cyclone DDS peer of the node for test_node_parameters.py (another vendor, as rclpy on rmw_cyclonedds would
-be): reads /parameter_events and ros_discovery_info, and writes the vendor-neutral parameter topic
-(/cdik/parameter_updates) and reads its outcomes (/cdik/parameter_update_results). The ROS 2 types come from the
-project's one module of them, tests/interop/ros2_types.py (the node-graph types of rmw_dds_common included).
+be): reads /parameter_events and ros_discovery_info, writes the vendor-neutral parameter topic
+(/cdik/parameter_updates) and reads its outcomes (/cdik/parameter_update_results), and calls set_parameters as an
+rmw_cyclonedds client does (the request header {guid, seq} in front of request and reply, the reply picked by
+it: ros2_types.ServiceClient). The ROS 2 types come from the project's one module of them,
+tests/interop/ros2_types.py (the node-graph types of rmw_dds_common included).
 """
 import sys
 import time
@@ -14,7 +16,8 @@ from cyclonedds.topic import Topic
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[3] / "tests" / "interop"))
 from ros2_types import (PARAMETER_DOUBLE, PARAMETER_INTEGER, Parameter, ParameterEvent,  # noqa: E402
-                        ParameterUpdateResult, ParameterValue, ParticipantEntitiesInfo, default_qos, latched_qos,
+                        ParameterUpdateResult, ParameterValue, ParticipantEntitiesInfo, ServiceClient,
+                        SetParametersRequestWithHeader, SetParametersResponseWithHeader, default_qos, latched_qos,
                         parameter_events_qos)
 
 MATCH_TIMEOUT_S = 30.0
@@ -50,6 +53,8 @@ class Peer:
         self.results = DataReader(p, Topic(p, "rt/cdik/parameter_update_results", ParameterUpdateResult),
                                   qos=default_qos(100))
         self.graph = DataReader(p, Topic(p, "ros_discovery_info", ParticipantEntitiesInfo), qos=latched_qos(1))
+        self.set_client = ServiceClient(p, "/cdik", "set_parameters", SetParametersRequestWithHeader,
+                                        SetParametersResponseWithHeader)
 
     def __enter__(self):
         return self
@@ -75,6 +80,21 @@ class Peer:
         result = _take_one(self.results, TAKE_TIMEOUT_S, lambda r: r.name == name)
         assert result is not None, f"no ParameterUpdateResult for {name}"
         return result
+
+    def set_parameters(self, *parameters):
+        """Calls /cdik/set_parameters with these rcl_interfaces Parameters; returns the SetParametersResult list of
+        the reply that carries this request's header (the only one this client takes)."""
+        deadline = time.monotonic() + MATCH_TIMEOUT_S
+        while not self.set_client.matched():
+            assert time.monotonic() < deadline, "the node's set_parameters service did not match"
+            time.sleep(0.01)
+        client = self.set_client
+        seq = client.send(parameters=list(parameters))
+        reply = client.take_reply(seq, TAKE_TIMEOUT_S)
+        # cdik-param's replies (rmw_fastrtps layout, same reply topic) reach this reader too and are not taken.
+        assert reply is not None, f"no set_parameters reply with header {client.guid:#x}/{seq} (refused: " \
+                                  f"{client.not_taken})"
+        return reply.results
 
     def discovery_info(self, accept, timeout_s=MATCH_TIMEOUT_S):
         return _take_one(self.graph, timeout_s, accept)

@@ -1,6 +1,7 @@
 """Multi-process tests of the node's runtime parameters: the real cdik_node with its parameter server, driven by
 the real cdik-param client (the six ROS 2 services), the concurrent test clients of components/parameters, and a
-Cyclone DDS Python peer (another vendor: the parameter topic, /parameter_events, ros_discovery_info). The node's
+Cyclone DDS Python peer (another vendor: the parameter topic, /parameter_events, ros_discovery_info, and
+set_parameters as an rmw_cyclonedds client calls it, the request header in the payload). The node's
 /cdik/status is followed through `cdik-listener --status-jsonl` (one JSON line per status as it arrives).
 
 Every test runs on its own DDS domain in 130..135 (see DOMAINS) and waits for conditions (lines in a log or the
@@ -214,7 +215,7 @@ def test_clearance_change_settles_within_the_horizon(run):
 
 
 def test_every_rejection_keeps_the_old_value_and_reaches_the_status(run):
-    from cyclone_peer import Peer, integer_value, double_value  # the Cyclone DDS side (this folder)
+    from cyclone_peer import Parameter, Peer, integer_value, double_value  # the Cyclone DDS side (this folder)
 
     node = start_node(run, "startup: {first_pose_wait: 0}\n")
     status = start_status(run)
@@ -263,8 +264,17 @@ def test_every_rejection_keeps_the_old_value_and_reaches_the_status(run):
             assert result.value.double_value == pytest.approx(0.01), "the old value stays"
             status.wait(lambda s: s["last_rejected_input"] == "parameter clearance (parameter topic)" and
                         fragment in s["last_rejection_reason"], 10, f"the topic rejection '{fragment}'", start=begin)
+        # Over set_parameters from Cyclone DDS (rmw_cyclonedds's layout): refused with its reason in the reply,
+        # as for cdik-param's request (the same source on the status).
+        begin = len(status.poll())
+        results = peer.set_parameters(Parameter(name="clearance", value=double_value(0.9)))
+        assert [r.successful for r in results] == [False], results
+        assert "out of the allowed range [0, 0.5]" in results[0].reason, results
+        status.wait(lambda s: s["last_rejected_input"] == "parameter clearance (set_parameters)" and
+                    "out of the allowed range" in s["last_rejection_reason"], 10,
+                    "the rejection of the Cyclone client's set", start=begin)
     assert status.poll()[-1]["parameter_change"] == 0
-    assert status.lines[-1]["rejected_input_count"] >= len(cases) + 2
+    assert status.lines[-1]["rejected_input_count"] >= len(cases) + 3
     stop_node(node)
 
 
@@ -307,7 +317,7 @@ def test_concurrent_clients_get_their_own_replies(run):
 
 
 def test_parameter_events_and_the_parameter_topic(run):
-    from cyclone_peer import Peer, double_value
+    from cyclone_peer import Parameter, Peer, double_value
 
     with Peer(run.domain) as peer:
         # The events reader exists before the node starts, and the node waits for it (the topic is VOLATILE).
@@ -350,6 +360,17 @@ def test_parameter_events_and_the_parameter_topic(run):
         wait_for_text(node, "new controller parameters in use (change 3, ", 10)
         code, output = cdik_param(run, "get", "clearance")
         assert "clearance: 0.025" in output, output
+
+        # set_parameters from Cyclone DDS (rmw_cyclonedds's layout; the reply picked by its header, while
+        # cdik-param's replies on the same topic are refused): one event, adopted like any other change.
+        results = peer.set_parameters(Parameter(name="clearance", value=double_value(0.03)))
+        assert [(r.successful, r.reason) for r in results] == [(True, "")], results
+        event = peer.event()
+        assert event is not None and event.new_parameters == []
+        assert [(p.name, p.value.double_value) for p in event.changed_parameters] == [("clearance", 0.03)]
+        wait_for_text(node, "new controller parameters in use (change 4, ", 10)
+        code, output = cdik_param(run, "get", "clearance")
+        assert code == 0 and "clearance: 0.03" in output, output
     stop_node(node)
 
 
@@ -417,9 +438,9 @@ def test_node_is_cdik_in_ros_discovery_info(run):
         nodes = [(n.node_namespace, n.node_name) for n in info.node_entities_info_seq]
         assert nodes == [("/", "cdik")], nodes
         entities = info.node_entities_info_seq[0]
-        # The parameter server's 7 readers and 8 writers, and the node's own: pose + map readers, command +
-        # status writers; every gid of this participant.
-        assert len(entities.reader_gid_seq) == 7 + 2, entities
+        # The parameter server's 7 readers and 8 writers, and the node's own: the pose topic's two readers (with
+        # and without a deadline) + the map reader, command + status writers; every gid of this participant.
+        assert len(entities.reader_gid_seq) == 7 + 3, entities
         assert len(entities.writer_gid_seq) == 8 + 2, entities
         for gid in list(entities.reader_gid_seq) + list(entities.writer_gid_seq):
             assert bytes(gid.data).hex()[:24] == guid_text.split(".")[0]

@@ -35,7 +35,7 @@ target_compile_definitions(cdik_parameters_process_tests PRIVATE
 add_dependencies(cdik_parameters_process_tests cdik-param cdik_param_test_server cdik_param_test_client)
 
 # A Cyclone DDS Python peer (another vendor) against the test server: parameter events, the parameter topic,
-# and the service topics with rmw_fastrtps's payload layout.
+# and the service topics as an rmw_cyclonedds client puts them on the wire (the request header in the payload).
 if(EXISTS "${CDIK_VENV}/bin/python")
   add_test(NAME cdik_parameters_cyclone_peer
     COMMAND "${CDIK_VENV}/bin/python" -m pytest -q -p no:cacheprovider "${CMAKE_CURRENT_SOURCE_DIR}/test_cyclone_peer.py")

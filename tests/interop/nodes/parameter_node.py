@@ -3,9 +3,9 @@
 Two ways, both as a ROS 2 peer on Cyclone DDS can (../shared/NOTES-ros2-wire.md):
 - the parameter topic: an rcl_interfaces/Parameter on /cdik/parameter_updates, the outcome on
   /cdik/parameter_update_results (matched by this writer's GUID and the sample's sequence number);
-- the service topics rq/cdik/set_parametersRequest / rr/cdik/set_parametersReply with rmw_fastrtps's payload
-  layout (plain SetParameters_Request_ CDR, no request header; Cyclone cannot set the related sample identity, so
-  cdik answers on its fallback and this node, the only client, takes the reply by content).
+- the service topics rq/cdik/set_parametersRequest / rr/cdik/set_parametersReply as an rmw_cyclonedds client:
+  the request header {guid, seq} in front of the request, and the reply taken only when it echoes that header
+  (ros2_types.ServiceClient; cdik reads and answers this layout for every Cyclone DDS writer).
 QoS: ROS 2's defaults (RELIABLE, VOLATILE; services KEEP_LAST 10, parameter events KEEP_LAST 1000).
 
 Commands on stdin, one a line: `topic NAME VALUE` or `service NAME VALUE` (a double). Each prints
@@ -22,8 +22,9 @@ from common import StopFlag, log, participant, take_valid, wait_matched, write_j
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
-from ros2_types import (Parameter, ParameterEvent, ParameterUpdateResult, SetParametersRequest,
-                        SetParametersResponse, default_qos, double_parameter, parameter_events_qos, services_qos)
+from ros2_types import (Parameter, ParameterEvent, ParameterUpdateResult, ServiceClient,
+                        SetParametersRequestWithHeader, SetParametersResponseWithHeader, default_qos,
+                        double_parameter, parameter_events_qos)
 
 REPLY_TIMEOUT_S = 10.0
 
@@ -47,9 +48,8 @@ def main():
     updates = DataWriter(dp, Topic(dp, f"rt/{prefix}/parameter_updates", Parameter), qos=default_qos(10))
     results = DataReader(dp, Topic(dp, f"rt/{prefix}/parameter_update_results", ParameterUpdateResult),
                          qos=default_qos(100))
-    request = DataWriter(dp, Topic(dp, f"rq/{prefix}/set_parametersRequest", SetParametersRequest),
-                         qos=services_qos())
-    reply = DataReader(dp, Topic(dp, f"rr/{prefix}/set_parametersReply", SetParametersResponse), qos=services_qos())
+    set_client = ServiceClient(dp, args.node, "set_parameters", SetParametersRequestWithHeader,
+                               SetParametersResponseWithHeader)
     summary = {"events": [], "changes": []}
 
     def record_events():
@@ -69,7 +69,7 @@ def main():
 
     threading.Thread(target=read_stdin, daemon=True).start()
     endpoints = {"parameter_events": events, "parameter_updates": updates, "parameter_update_results": results,
-                 "set_parametersRequest": request, "set_parametersReply": reply}
+                 "set_parametersRequest": set_client.writer, "set_parametersReply": set_client.reader}
     for name, endpoint in endpoints.items():
         if not wait_matched(endpoint, args.wait, stop):
             log("parameters", f"{name} did not match the node")
@@ -108,10 +108,16 @@ def main():
             change["reason"] = result.reason if result else "no result on the results topic"
             change["value_after"] = result.value.double_value if result else None
         elif way == "service":
-            request.write(SetParametersRequest(parameters=[double_parameter(name, float(text))]))
-            response = await_sample(reply, lambda r: len(r.results) == 1)
-            change["accepted"] = bool(response and response.results[0].successful)
-            change["reason"] = response.results[0].reason if response else "no reply on the reply topic"
+            refused_before = len(set_client.not_taken)
+            seq = set_client.send(parameters=[double_parameter(name, float(text))])
+            response = set_client.take_reply(seq, REPLY_TIMEOUT_S, idle=record_events)
+            change["request_header"] = [set_client.guid, seq]
+            change["reply_header"] = [response.guid, response.seq] if response else None
+            change["accepted"] = bool(response and len(response.results) == 1 and response.results[0].successful)
+            change["reason"] = response.results[0].reason if response else "no reply with this request's header"
+            # Replies on the reply topic that carried another header while this one waited: none is expected,
+            # this node being the service's only client.
+            change["replies_refused"] = len(set_client.not_taken) - refused_before
         else:
             raise SystemExit(f"parameters: unknown way '{way}' (topic | service)")
         change["done_monotonic"] = time.monotonic()
