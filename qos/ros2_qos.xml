@@ -5,6 +5,10 @@
   and tool has them without a file; installed beside cdik_qos.xml for reference. Same rules as cdik_qos.xml
   (integer durations, history in <topic><historyQos>, <publisher>/<subscriber> profiles); XCDR1 is set in code.
   History depth does not take part in matching: a deeper cdik endpoint matches the ROS profile it mirrors.
+  The graph, parameter-event and service writers send a heartbeat every 100 ms (Fast DDS's default is 3 s): a
+  late-joining reader (`ros2 node list`, `ros2 param`) learns of the TRANSIENT_LOCAL graph sample, or of a reply it
+  missed, from the next heartbeat; with 3 s a new ROS 2 tool often gave up first ("Node not found"). (Cyclone
+  DDS's default heartbeat interval is 100 ms.)
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -42,6 +46,7 @@
     <publisher profile_name="ros2_parameter_events_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </publisher>
     <subscriber profile_name="ros2_parameter_events_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos></topic>
@@ -52,6 +57,7 @@
     <publisher profile_name="ros2_discovery_info_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>TRANSIENT_LOCAL</kind></durability></qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </publisher>
     <subscriber profile_name="ros2_discovery_info_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
@@ -63,6 +69,7 @@
     <publisher profile_name="cdik_services_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
       <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </publisher>
     <subscriber profile_name="cdik_services_reader">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
