@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The one test command: installs what is missing, builds, runs every test (unit, integration, interop,
-# the find_package check). Exits non-zero on any failure. Benchmarks and soaks are separate
+# The one test command: installs what is missing, builds, runs every test (unit, integration, interop, real ROS 2,
+# the find_package check; the rclpy scenario of tests/ros2/scenario is `ctest -L ros2_scenario`). Exits non-zero on
+# any failure. Benchmarks and soaks are separate
 # (deploy/bench.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -8,4 +9,9 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${CDIK_BUILD_DIR:-$root/build}"
 mkdir -p "$(dirname "$build_dir")"
 "$root/deploy/build.sh" "$build_dir" -DCDIK_FUZZ=ON
-ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -LE benchmark
+ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -LE "benchmark|ros2"
+# Against real ROS 2 (tests/ros2; each case takes the cdik_ros2 lock, so one at a time). A case that fails is run
+# once more: a fresh `ros2` process sometimes does not see /cdik's node name within its spin ("Node not found",
+# open in issue 11); a case that fails twice fails the run.
+ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -L ros2 -LE ros2_scenario \
+  --repeat until-pass:2

@@ -38,6 +38,33 @@ list(APPEND cdik_ros2_cases
   "msgs_package.msg_equals_idl|${package}|-k msg_equals_idl or every_idl or drift|"
   "msgs_package.interface_show|${package}::test_interface_show||"
   "msgs_package.type_hash|${package}::test_jazzy_type_hash_equals_ros_type_hash_script||")
+# The real cdik_node on its default configuration against the ros2 CLI and rclpy nodes (test_cdik_cli.py; issue 11
+# points 0, 1 and 3): one ctest per distro x RMW, each starting one node. Their timeouts are set below.
+set(cli "${CMAKE_CURRENT_SOURCE_DIR}/test_cdik_cli.py")
+set(cdik_cli_timeouts)  # ctest name | TIMEOUT (s): about 3 x the measured run
+foreach(distro IN ITEMS humble jazzy)
+  foreach(rmw IN ITEMS fastrtps cyclonedds)
+    list(APPEND cdik_ros2_cases
+      "cli.${distro}-${rmw}|${cli}::test_ros2_cli_against_the_node[${distro}-${rmw}]||node"
+      "ros_defaults.${distro}-${rmw}|${cli}::test_ros_defaults_drive_the_node[${distro}-${rmw}]||node")
+    # Humble's rmw_cyclonedds needs ~3 s spins to see the node (measured 50-70 s; the others 30-35 s).
+    if(distro STREQUAL "humble" AND rmw STREQUAL "cyclonedds")
+      list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|210")
+    else()
+      list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|120")
+    endif()
+    list(APPEND cdik_cli_timeouts "ros_defaults.${distro}-${rmw}|45")  # measured 8-13 s
+    # Skips (exit 77) unless CDIK_ROS2_REPEAT_CALLS=1: 20 `ros2 service call`s from new processes, all answered.
+    list(APPEND cdik_ros2_cases
+      "fresh_clients.${distro}-${rmw}|${cli}::test_every_fresh_client_gets_a_reply[${distro}-${rmw}]||node")
+    list(APPEND cdik_cli_timeouts "fresh_clients.${distro}-${rmw}|240")  # 20 x 8 s at worst
+  endforeach()
+endforeach()
+# The crash demonstration skips (exit 77) unless CDIK_ROS2_CRASH_DEMO=1 is in ctest's environment.
+list(APPEND cdik_ros2_cases
+  "jazzy_fastrtps_beside_the_node|${cli}::test_jazzy_fastrtps_beside_the_node||node"
+  "jazzy_fastrtps_crash_demo|${cli}::test_jazzy_fastrtps_crash_demo||node")
+list(APPEND cdik_cli_timeouts "jazzy_fastrtps_beside_the_node|40" "jazzy_fastrtps_crash_demo|40")  # 8-11 s
 foreach(entry IN LISTS cdik_ros2_cases)
   string(REPLACE "|" ";" fields "${entry}")
   list(GET fields 0 name)
@@ -63,3 +90,15 @@ foreach(entry IN LISTS cdik_ros2_cases)
     # light, but two ROS 2 cases at once on two cores slow each other's discovery.
     RESOURCE_LOCK cdik_ros2)
 endforeach()
+add_subdirectory(scenario)
+# test_cdik_cli.py's cases: their own timeouts, and the circumnavigation tool (the operator's first pose).
+if(CDIK_BUILD_NODE)
+  foreach(entry IN LISTS cdik_cli_timeouts)
+    string(REPLACE "|" ";" fields "${entry}")
+    list(GET fields 0 name)
+    list(GET fields 1 timeout)
+    set_tests_properties(cdik_ros2.${name} PROPERTIES TIMEOUT ${timeout})
+    set_property(TEST cdik_ros2.${name} APPEND PROPERTY ENVIRONMENT
+      "CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>")
+  endforeach()
+endif()
