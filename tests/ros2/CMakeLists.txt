@@ -47,12 +47,7 @@ foreach(distro IN ITEMS humble jazzy)
     list(APPEND cdik_ros2_cases
       "cli.${distro}-${rmw}|${cli}::test_ros2_cli_against_the_node[${distro}-${rmw}]||node"
       "ros_defaults.${distro}-${rmw}|${cli}::test_ros_defaults_drive_the_node[${distro}-${rmw}]||node")
-    # Humble's rmw_cyclonedds needs ~3 s spins to see the node (measured 50-70 s; the others 30-35 s).
-    if(distro STREQUAL "humble" AND rmw STREQUAL "cyclonedds")
-      list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|210")
-    else()
-      list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|120")
-    endif()
+    list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|120")  # measured 17-36 s
     list(APPEND cdik_cli_timeouts "ros_defaults.${distro}-${rmw}|45")  # measured 8-13 s
     # Skips (exit 77) unless CDIK_ROS2_REPEAT_CALLS=1: 20 `ros2 service call`s from new processes, all answered.
     list(APPEND cdik_ros2_cases

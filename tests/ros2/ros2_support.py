@@ -410,8 +410,8 @@ class Ros2Env:
 
     fastdds_builtin_transports: FASTDDS_BUILTIN_TRANSPORTS for rmw_fastrtps_cpp (e.g. "UDPv4"); only Fast DDS
     2.13 and later read it (the Jazzy tree's 2.14.6, not Humble's Debian 2.9.1). Unset by default, so Jazzy's
-    Fast DDS uses its default transports, shared memory included: keep cdik off SHM then (README of ros2-jazzy:
-    2.9.1 and 2.14.6 on one /dev/shm abort the 2.9.1 side).
+    Fast DDS uses its default transports, shared memory included (cdik's default profile has none: 2.9.1 and 2.14.6
+    on one /dev/shm abort the 2.9.1 side, README of ros2-jazzy).
     overlays: install prefixes of packages built on this tree (build_ros2_package); their local_setup.bash is
     sourced after the tree's setup.bash.
     """
@@ -603,8 +603,8 @@ CDIK_TOPICS = {
 
 
 class CdikNode:
-    """The real cdik_node on a domain, UDP only (`cdik_participant_udp`): its default profile uses shared memory,
-    and Fast DDS 2.9.1 aborts when a Jazzy (2.14.6) rmw_fastrtps participant shares /dev/shm with it."""
+    """The real cdik_node on a domain, UDP only (`cdik_participant_udp`, the same transports as the default
+    `cdik_participant` under its older name)."""
 
     def __init__(self, domain_id, log_dir, profile="cdik_participant_udp", extra_yaml=""):
         self.exe = cdik_executable("cdik_node")

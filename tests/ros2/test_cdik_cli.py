@@ -44,11 +44,12 @@ IDS = [f"{d}-{SHORT[r]}" for d, r in COMBOS]
 # Domains of their own (the harness uses 60-89): cases run without a namespace (plain pytest) stay apart too.
 DOMAIN_CLI, DOMAIN_BESIDE, DOMAIN_CRASH, DOMAIN_DEFAULTS = 100, 110, 111, 120
 
-# --spin-time of the graph verbs, by attempt. Measured time for a new rclpy node to see /cdik in its graph: Jazzy's
-# rmw_fastrtps 0.11-0.16 s; Humble's rmw_fastrtps 0.06-0.45 s, in 3 of 8 runs 1.7-3.1 s; Humble's rmw_cyclonedds
-# 2.7 s (1.7 s for a plain rclpy node on Humble's rmw_fastrtps, the same Fast DDS 2.9.1). A `ros2 param` verb spins
-# twice (one node to find the name, one to call), so a spin too short costs a whole failed attempt.
-SPINS = {("humble", "rmw_fastrtps_cpp"): (1.5, 3.0), ("humble", "rmw_cyclonedds_cpp"): (3.0, 4.0),
+# --spin-time of the graph verbs, by attempt. Measured time for a new rclpy node to see /cdik in its graph (8 runs
+# each, with the graph writer's 100 ms heartbeats): Humble rmw_cyclonedds 0.06-1.04 s (a plain rclpy node on Humble's
+# rmw_fastrtps, the same Fast DDS 2.9.1: 0.06-3.04 s); Humble rmw_fastrtps 0.07-2.27 s, 2 runs over 1 s; Jazzy
+# rmw_fastrtps 0.12-2.35 s, 3 over 0.5 s. A `ros2 param` verb spins twice (one node to find the name, one to call),
+# so each try costs twice its spin: short first tries, longer retries.
+SPINS = {("humble", "rmw_fastrtps_cpp"): (1.0, 2.0, 3.0), ("humble", "rmw_cyclonedds_cpp"): (1.0, 2.0, 3.0),
          ("jazzy", "rmw_fastrtps_cpp"): (0.5, 1.5, 3.0), ("jazzy", "rmw_cyclonedds_cpp"): (1.0, 2.0, 3.0)}
 UR_JOINTS = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
              "wrist_3_joint"]

@@ -34,6 +34,17 @@ void PoseIntake::on_subscription_matched(fdds::DataReader* reader, const fdds::S
   ReaderDiagnostics::on_subscription_matched(reader, status);
 }
 
+void PoseIntake::on_requested_incompatible_qos(fdds::DataReader* reader,
+                                               const fdds::RequestedIncompatibleQosStatus& status) {
+  if (reader == deadline_reader_.load() && has_any_reader_.load() &&
+      status.last_policy_id == fdds::DEADLINE_QOS_POLICY_ID) {
+    spdlog::debug("{}: a publisher offering no (or a longer) deadline: read by the reader without one, not monitored",
+                  topic());
+    return;
+  }
+  ReaderDiagnostics::on_requested_incompatible_qos(reader, status);
+}
+
 void PoseIntake::on_data_available(fdds::DataReader* reader) {
   geometry_msgs::msg::dds_::PoseStamped_ sample;
   fdds::SampleInfo info;

@@ -214,6 +214,7 @@ void CdikNode::Impl::createEntities() {
     pose_intakes.push_back(std::make_unique<PoseIntake>(topic, PoseValidator(scene, model, static_cast<int>(c), limits),
                                                         inputs.targets[c], inputs.wakeup, rejections));
     PoseIntake* intake = pose_intakes.back().get();
+    intake->setHasAnyPublisherReader(!config.qos.pose_reader_any.empty());
     intake->setDeadlineReader(reader(topic, pose_type, config.qos.pose_reader, deadline_s, intake, kReaderMask));
     if (!config.qos.pose_reader_any.empty()) {
       reader(topic, pose_type, config.qos.pose_reader_any, std::nullopt, intake, kReaderMask);

@@ -97,31 +97,34 @@ std::size_t MatchedEndpoints::size() const {
   return guids_.size();
 }
 
-namespace {
-
-void logMatch(MatchLogLevel level, const std::string& topic, const char* what, int change, int count) {
-  if (change == 0) return;
-  const auto log_level = level == MatchLogLevel::kInfo ? spdlog::level::info : spdlog::level::debug;
-  spdlog::log(log_level, "{}: a {} {} ({} now)", topic, what, change > 0 ? "matched" : "left", count);
+void EndpointRecord::recordMatch(const eprosima::fastrtps::rtps::InstanceHandle_t& remote, int change, int count,
+                                 const char* remote_kind) {
+  matched_.update(iHandle2GUID(remote), change);
+  if (change != 0) {
+    const auto log_level = level_ == MatchLogLevel::kInfo ? spdlog::level::info : spdlog::level::debug;
+    spdlog::log(log_level, "{}: a {} {} ({} now)", topic_, remote_kind, change > 0 ? "matched" : "left", count);
+  }
+  onMatchChanged();
 }
 
-}  // namespace
+void EndpointRecord::warnIncompatible(fdds::QosPolicyId_t policy, const char* remote_kind,
+                                      const char* remote_role) const {
+  spdlog::warn("{}: a {} was not matched: incompatible {} QoS (qos/README.md says what a ROS 2 {} must use)", topic_,
+               remote_kind, qosPolicyName(policy), remote_role);
+}
 
 void ReaderDiagnostics::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
-  matched_.update(iHandle2GUID(status.last_publication_handle), status.current_count_change);
-  logMatch(level_, topic_, "writer", status.current_count_change, status.current_count);
-  onMatchChanged();
+  recordMatch(status.last_publication_handle, status.current_count_change, status.current_count, "writer");
 }
 
 void ReaderDiagnostics::on_requested_incompatible_qos(fdds::DataReader*,
                                                       const fdds::RequestedIncompatibleQosStatus& status) {
-  spdlog::warn("{}: a writer was not matched: incompatible {} QoS (qos/README.md says what a ROS 2 publisher must use)",
-               topic_, qosPolicyName(status.last_policy_id));
+  warnIncompatible(status.last_policy_id, "writer", "publisher");
 }
 
 void ReaderDiagnostics::on_requested_deadline_missed(fdds::DataReader*,
                                                      const fdds::RequestedDeadlineMissedStatus& status) {
-  deadline_misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
+  addDeadlineMisses(status.total_count_change);
 }
 
 fdds::StatusMask ReaderDiagnostics::mask(bool with_data_available) {
@@ -132,20 +135,16 @@ fdds::StatusMask ReaderDiagnostics::mask(bool with_data_available) {
 }
 
 void WriterDiagnostics::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& status) {
-  matched_.update(iHandle2GUID(status.last_subscription_handle), status.current_count_change);
-  logMatch(level_, topic_, "reader", status.current_count_change, status.current_count);
-  onMatchChanged();
+  recordMatch(status.last_subscription_handle, status.current_count_change, status.current_count, "reader");
 }
 
 void WriterDiagnostics::on_offered_incompatible_qos(fdds::DataWriter*,
                                                     const fdds::OfferedIncompatibleQosStatus& status) {
-  spdlog::warn(
-      "{}: a reader was not matched: incompatible {} QoS (qos/README.md says what a ROS 2 subscriber must use)", topic_,
-      qosPolicyName(status.last_policy_id));
+  warnIncompatible(status.last_policy_id, "reader", "subscriber");
 }
 
 void WriterDiagnostics::on_offered_deadline_missed(fdds::DataWriter*, const fdds::OfferedDeadlineMissedStatus& status) {
-  deadline_misses_.fetch_add(static_cast<std::uint64_t>(status.total_count_change), std::memory_order_relaxed);
+  addDeadlineMisses(status.total_count_change);
 }
 
 fdds::StatusMask WriterDiagnostics::mask() {

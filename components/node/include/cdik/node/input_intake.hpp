@@ -47,6 +47,11 @@ class PoseIntake final : public ReaderDiagnostics {
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
   void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  /// A publisher offering no deadline is refused by the deadline reader and read by the other one: not a warning.
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  /// Set when the chain has the any-publisher reader too.
+  void setHasAnyPublisherReader(bool has) { has_any_reader_.store(has); }
 
   std::uint64_t accepted() const { return accepted_.load(std::memory_order_relaxed); }
   bool anyAccepted() const { return accepted() > 0; }
@@ -61,6 +66,7 @@ class PoseIntake final : public ReaderDiagnostics {
   std::atomic<const eprosima::fastdds::dds::DataReader*> deadline_reader_{nullptr};
   ros_dds::MatchedEndpoints deadline_writers_;  // the writers the deadline reader matched
   std::atomic<bool> zero_stamp_logged_{false};
+  std::atomic<bool> has_any_reader_{false};
   std::atomic<std::uint64_t> accepted_{0};
   std::mutex startup_mutex_;
   Eigen::Isometry3d startup_target_ = Eigen::Isometry3d::Identity();

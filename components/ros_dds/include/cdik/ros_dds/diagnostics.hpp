@@ -6,6 +6,7 @@
 // misses. Owners derive from them to add their own callbacks.
 
 #include <fastdds/rtps/common/Guid.h>
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastrtps/types/TypesBase.h>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -42,26 +43,26 @@ class MatchedEndpoints {
 /// at debug (every `ros2 param` call matches and leaves twelve of them).
 enum class MatchLogLevel { kInfo, kDebug };
 
-class ReaderDiagnostics : public eprosima::fastdds::dds::DataReaderListener {
+/// What the reader and the writer diagnostics both keep: the topic, the matched remote endpoints, the deadline
+/// misses; and how they log a match or an incompatible QoS.
+class EndpointRecord {
  public:
-  explicit ReaderDiagnostics(std::string topic, MatchLogLevel level = MatchLogLevel::kInfo)
-      : topic_(std::move(topic)), level_(level) {}
-  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
-                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
-  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
-                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
-                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
-
   const std::string& topic() const { return topic_; }
-  int matchedWriters() const { return static_cast<int>(matched_.size()); }
   const MatchedEndpoints& matched() const { return matched_; }
   std::uint64_t deadlineMisses() const { return deadline_misses_.load(std::memory_order_relaxed); }
 
-  /// The statuses these callbacks handle (data_available is the owner's, when it overrides it).
-  static eprosima::fastdds::dds::StatusMask mask(bool with_data_available);
-
  protected:
+  EndpointRecord(std::string topic, MatchLogLevel level) : topic_(std::move(topic)), level_(level) {}
+  ~EndpointRecord() = default;
+  /// A match change of the remote endpoint `remote` (a "writer" or a "reader"): tracked, logged, onMatchChanged().
+  void recordMatch(const eprosima::fastrtps::rtps::InstanceHandle_t& remote, int change, int count,
+                   const char* remote_kind);
+  /// `remote_kind` was not matched because of `policy`; `remote_role` says what a ROS 2 peer must change.
+  void warnIncompatible(eprosima::fastdds::dds::QosPolicyId_t policy, const char* remote_kind,
+                        const char* remote_role) const;
+  void addDeadlineMisses(int count) {
+    deadline_misses_.fetch_add(static_cast<std::uint64_t>(count), std::memory_order_relaxed);
+  }
   /// After every match change, on the DDS thread.
   virtual void onMatchChanged() {}
 
@@ -72,10 +73,25 @@ class ReaderDiagnostics : public eprosima::fastdds::dds::DataReaderListener {
   std::atomic<std::uint64_t> deadline_misses_{0};
 };
 
-class WriterDiagnostics : public eprosima::fastdds::dds::DataWriterListener {
+class ReaderDiagnostics : public eprosima::fastdds::dds::DataReaderListener, public EndpointRecord {
+ public:
+  explicit ReaderDiagnostics(std::string topic, MatchLogLevel level = MatchLogLevel::kInfo)
+      : EndpointRecord(std::move(topic), level) {}
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  void on_requested_incompatible_qos(eprosima::fastdds::dds::DataReader* reader,
+                                     const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override;
+  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override;
+
+  /// The statuses these callbacks handle (data_available is the owner's, when it overrides it).
+  static eprosima::fastdds::dds::StatusMask mask(bool with_data_available);
+};
+
+class WriterDiagnostics : public eprosima::fastdds::dds::DataWriterListener, public EndpointRecord {
  public:
   explicit WriterDiagnostics(std::string topic, MatchLogLevel level = MatchLogLevel::kInfo)
-      : topic_(std::move(topic)), level_(level) {}
+      : EndpointRecord(std::move(topic), level) {}
   void on_publication_matched(eprosima::fastdds::dds::DataWriter* writer,
                               const eprosima::fastdds::dds::PublicationMatchedStatus& status) override;
   void on_offered_incompatible_qos(eprosima::fastdds::dds::DataWriter* writer,
@@ -83,21 +99,7 @@ class WriterDiagnostics : public eprosima::fastdds::dds::DataWriterListener {
   void on_offered_deadline_missed(eprosima::fastdds::dds::DataWriter* writer,
                                   const eprosima::fastdds::dds::OfferedDeadlineMissedStatus& status) override;
 
-  const std::string& topic() const { return topic_; }
-  int matchedReaders() const { return static_cast<int>(matched_.size()); }
-  const MatchedEndpoints& matched() const { return matched_; }
-  std::uint64_t deadlineMisses() const { return deadline_misses_.load(std::memory_order_relaxed); }
-
   static eprosima::fastdds::dds::StatusMask mask();
-
- protected:
-  virtual void onMatchChanged() {}
-
- private:
-  std::string topic_;
-  MatchLogLevel level_;
-  MatchedEndpoints matched_;
-  std::atomic<std::uint64_t> deadline_misses_{0};
 };
 
 }  // namespace cdik::ros_dds
