@@ -36,7 +36,8 @@ TEST(ParameterEvents, StartUpListsEveryParameterAndEachAcceptedChangeFollows) {
   TestParticipant participant(kDomainParameterEvents);
   // ROS 2's parameter-events QoS (RELIABLE, VOLATILE, KEEP_LAST 1000), created before the server starts so the
   // VOLATILE start-up event reaches it (the server waits for this reader).
-  EventReader events(participant, ddsTopicName(kParameterEventsTopic), ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
+  EventReader events(participant, ddsTopicName(kParameterEventsTopic),
+                     ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
   TestServer server(kDomainParameterEvents, {"--await-event-reader", "15"});
 
   dds::SampleInfo info;
@@ -81,9 +82,11 @@ TEST(ParameterTopic, UpdatesAreAppliedOrRejectedAndEachOutcomeIsPublished) {
   TestServer server(kDomainParameterTopic);
   TestParticipant participant(kDomainParameterTopic);
   TypedReader<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType> results(
-      participant, ddsTopicName(parameterUpdateResultsTopic("/cdik")), ros_dds::readerQos(participant.subscriber(), "cdik_parameter_update_results_reader"));
+      participant, ddsTopicName(parameterUpdateResultsTopic("/cdik")),
+      ros_dds::readerQos(participant.subscriber(), "cdik_parameter_update_results_reader"));
   TypedWriter<rcl_interfaces::msg::dds_::Parameter_PubSubType> updates(
-      participant, ddsTopicName(parameterUpdatesTopic("/cdik")), ros_dds::writerQos(participant.publisher(), "cdik_parameter_updates_writer"));
+      participant, ddsTopicName(parameterUpdatesTopic("/cdik")),
+      ros_dds::writerQos(participant.publisher(), "cdik_parameter_updates_writer"));
   ASSERT_TRUE(results.waitForMatch());
   ASSERT_TRUE(updates.waitForMatch());
   const ros_dds::GuidBytes writer = ros_dds::guidBytes(updates.get()->guid());
@@ -125,12 +128,14 @@ TEST(ParameterTopic, UpdatesAreAppliedOrRejectedAndEachOutcomeIsPublished) {
 
 TEST(DiscoveryInfo, AnnouncesNodeCdikWithItsServiceAndTopicEndpoints) {
   TestParticipant participant(kDomainDiscoveryInfo);
-  TypedReader<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType> graph(participant, kDiscoveryInfoTopic,
-                                                                                   ros_dds::readerQos(participant.subscriber(), "ros2_discovery_info_reader"));
-  EventReader events(participant, ddsTopicName(kParameterEventsTopic), ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
+  TypedReader<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType> graph(
+      participant, kDiscoveryInfoTopic, ros_dds::readerQos(participant.subscriber(), "ros2_discovery_info_reader"));
+  EventReader events(participant, ddsTopicName(kParameterEventsTopic),
+                     ros_dds::readerQos(participant.subscriber(), "ros2_parameter_events_reader"));
   // A plain writer on a request topic: what it matches is the server's request reader, found by discovery.
   TypedWriter<rcl_interfaces::srv::dds_::GetParameters_Request_PubSubType> request(
-      participant, serviceRequestTopic("/cdik", "get_parameters"), ros_dds::writerQos(participant.publisher(), "ros2_services_writer"));
+      participant, serviceRequestTopic("/cdik", "get_parameters"),
+      ros_dds::writerQos(participant.publisher(), "ros2_services_writer"));
   TestServer server(kDomainDiscoveryInfo);
   ASSERT_TRUE(request.waitForMatch());
   ASSERT_TRUE(events.waitForMatch());
@@ -159,7 +164,8 @@ TEST(DiscoveryInfo, AnnouncesNodeCdikWithItsServiceAndTopicEndpoints) {
             (std::vector<std::uint8_t>{0, 0, 1, 0xc1}));
 
   auto contains = [](const std::vector<rmw_dds_common::msg::dds_::Gid_>& gids, const GUID_t& guid) {
-    return std::any_of(gids.begin(), gids.end(), [&](const auto& gid) { return gid.data() == ros_dds::guidBytes(guid); });
+    return std::any_of(gids.begin(), gids.end(),
+                       [&](const auto& gid) { return gid.data() == ros_dds::guidBytes(guid); });
   };
   EXPECT_TRUE(contains(node.reader_gid_seq(), request_reader));
   EXPECT_TRUE(contains(node.writer_gid_seq(), event_writer));

@@ -33,14 +33,15 @@ fdds::DomainParticipant* makeParticipant(const std::string& name) {
 
 /// A peer reading (and optionally writing) ros_discovery_info as raw bytes.
 struct GraphPeer {
-  explicit GraphPeer(const std::string& user_data) : participant(makeParticipant("graph_peer")), dds(participant, "peer") {
+  explicit GraphPeer(const std::string& user_data)
+      : participant(makeParticipant("graph_peer")), dds(participant, "peer") {
     reader = dds.createReaderOfType(kDiscoveryInfoTopic, fdds::TypeSupport(new RawPayloadPubSubType(kInfoType, 4096)),
                                     dds.readerQos("ros2_discovery_info_reader"), nullptr, false);
     if (!user_data.empty()) {
       fdds::DataWriterQos qos = dds.writerQos("ros2_discovery_info_writer");
       qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(user_data.begin(), user_data.end()));
-      writer = dds.createWriterOfType(kDiscoveryInfoTopic,
-                                      fdds::TypeSupport(new RawPayloadPubSubType(kInfoType, 4096)), qos, nullptr, false);
+      writer = dds.createWriterOfType(kDiscoveryInfoTopic, fdds::TypeSupport(new RawPayloadPubSubType(kInfoType, 4096)),
+                                      qos, nullptr, false);
     }
   }
   ~GraphPeer() {
