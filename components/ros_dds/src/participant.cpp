@@ -1,6 +1,8 @@
 #include "cdik/ros_dds/participant.hpp"
 
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
+#include <fastdds/rtps/common/PortParameters.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -61,6 +63,40 @@ void applyTransportsProperty(const std::string& profile, fdds::DomainParticipant
   }
 }
 
+constexpr std::uint32_t kSameHostParticipants = 10;  // participant indices whose localhost ports are opened
+
+/// Works around a Fast DDS 2.9.1 abort (eProsima/Fast-DDS#5704, fixed in 2.10 and later, not in Debian 12): with
+/// its statistics module built in, sending to a locator for which the UDP transport never opened an output channel
+/// fails the assertion `it != collection_.end()` in OutputTrafficManager.hpp. ROS 2 Jazzy's rmw_cyclonedds_cpp
+/// (ParticipantIndex auto) makes that happen as soon as two of its participants are on the domain, on this host:
+/// cdik died beside an rclpy node and one `ros2` command. Output channels are opened for the initial peers at
+/// creation, so the default initial peers (the discovery multicast group and the localhost discovery ports of
+/// participants 0..3) are given explicitly, widened to the discovery and user ports of participants 0..9 on
+/// localhost; measured: no abort beside Jazzy Cyclone peers on one host. Only where the profile names no initial
+/// peers and uses simple discovery (a deployment's own peer list or discovery server is left as it is).
+void openSameHostOutputChannels(int domain_id, fdds::DomainParticipantQos& qos) {
+  auto& builtin = qos.wire_protocol().builtin;
+  if (!builtin.initialPeersList.empty()) return;
+  if (builtin.discovery_config.discoveryProtocol != eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) return;
+  const eprosima::fastrtps::rtps::PortParameters& ports = qos.wire_protocol().port;
+  const auto domain = static_cast<std::uint32_t>(domain_id);
+  eprosima::fastrtps::rtps::Locator_t multicast;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(multicast, 239, 255, 0, 1);
+  multicast.port = ports.getMulticastPort(domain);
+  builtin.initialPeersList.push_back(multicast);
+  for (std::uint32_t index = 0; index < kSameHostParticipants; ++index) {
+    const std::uint32_t discovery_port = ports.getUnicastPort(domain, index);
+    // The user-traffic unicast port of the same participant: offsetd3 - offsetd1 above its discovery port.
+    const std::uint32_t user_port = discovery_port + ports.offsetd3 - ports.offsetd1;
+    for (std::uint32_t port : {discovery_port, user_port}) {
+      eprosima::fastrtps::rtps::Locator_t localhost;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(localhost, 127, 0, 0, 1);
+      localhost.port = port;
+      builtin.initialPeersList.push_back(localhost);
+    }
+  }
+}
+
 }  // namespace
 
 fdds::DomainParticipantQos participantQos(const std::string& profile, const std::string& name,
@@ -86,7 +122,8 @@ fdds::DomainParticipantQos participantQos(const std::string& profile, const std:
 
 fdds::DomainParticipant* createParticipant(int domain_id, const std::string& profile, const std::string& name,
                                            const std::string& enclave) {
-  const fdds::DomainParticipantQos qos = participantQos(profile, name, enclave);
+  fdds::DomainParticipantQos qos = participantQos(profile, name, enclave);
+  openSameHostOutputChannels(domain_id, qos);
   // The discovery monitor is the listener from the start: a peer discovered before it was set would be missed.
   std::unique_ptr<ParticipantDiscovery> discovery(detail::newDiscovery());
   fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
