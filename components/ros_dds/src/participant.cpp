@@ -2,6 +2,7 @@
 
 #include <fastdds/rtps/attributes/PropertyPolicy.h>
 #include <fastdds/rtps/common/PortParameters.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
@@ -73,10 +74,15 @@ constexpr std::uint32_t kSameHostParticipants = 10;  // participant indices whos
 /// creation, so the default initial peers (the discovery multicast group and the localhost discovery ports of
 /// participants 0..3) are given explicitly, widened to the discovery and user ports of participants 0..9 on
 /// localhost; measured: no abort beside Jazzy Cyclone peers on one host. Only where the profile names no initial
-/// peers and uses simple discovery (a deployment's own peer list or discovery server is left as it is).
+/// peers, uses simple discovery (a deployment's own peer list or discovery server is left as it is) and has UDPv4
+/// transports only (the initial peers given here replace the default ones, which for shared memory are SHM locators).
 void openSameHostOutputChannels(int domain_id, fdds::DomainParticipantQos& qos) {
   auto& builtin = qos.wire_protocol().builtin;
   if (!builtin.initialPeersList.empty()) return;
+  if (qos.transport().use_builtin_transports || qos.transport().user_transports.empty()) return;
+  for (const auto& transport : qos.transport().user_transports) {
+    if (dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(transport.get()) == nullptr) return;
+  }
   if (builtin.discovery_config.discoveryProtocol != eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE) return;
   const eprosima::fastrtps::rtps::PortParameters& ports = qos.wire_protocol().port;
   const auto domain = static_cast<std::uint32_t>(domain_id);
