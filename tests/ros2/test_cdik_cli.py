@@ -125,6 +125,11 @@ class Cli:
         a failure, not retried). AssertionError with the last output and the node's state otherwise."""
         key = tuple(a for a in args if not a.startswith("-"))[:2]
         end = time.monotonic() + deadline_s
+        # rmw_cyclonedds clients sometimes never take cdik's reply (open in issue 11, README "Real ROS 2"): a call
+        # killed by the timeout is retried there, with a shorter timeout, and counted in the retries.
+        lost_replies_known = self.env.rmw == "rmw_cyclonedds_cpp"
+        if lost_replies_known:
+            timeout = min(timeout, 8.0)
         attempt, done, text = 0, None, ""
         while True:
             spin = self.spins[min(attempt, len(self.spins) - 1)]
@@ -142,8 +147,8 @@ class Cli:
             self.retries.append((f"ros2 {' '.join(full)}", elapsed, f"rc {done.returncode}: {first_line}"))
             # Killed by the timeout: the command waited for something that never came (a reply, a message). That
             # is the failure to report, not a discovery delay to retry.
-            if time.monotonic() > end or self.node.child.poll() is not None or done.returncode == ros2.TIMEOUT_RC \
-                    or not retry_if(text):
+            killed = done.returncode == ros2.TIMEOUT_RC and not lost_replies_known
+            if time.monotonic() > end or self.node.child.poll() is not None or killed or not retry_if(text):
                 break
         raise AssertionError(f"{self.label}: {what}: `ros2 {' '.join(map(str, done.args[1:]))}` after {attempt} "
                              f"attempt(s), rc {done.returncode}\noutput:\n{text}\n{node_state(self.node)}")
