@@ -41,15 +41,10 @@ namespace {
 /// Counts the command writer's offered-deadline misses and logs matches / incompatible QoS.
 using WriterDiagnostics = ros_dds::WriterDiagnostics;
 
-const fdds::StatusMask kReaderMask = fdds::StatusMask::data_available()
-                                     << fdds::StatusMask::subscription_matched()
-                                     << fdds::StatusMask::requested_deadline_missed()
-                                     << fdds::StatusMask::requested_incompatible_qos();
-const fdds::StatusMask kMapReaderMask = fdds::StatusMask::subscription_matched()
-                                        << fdds::StatusMask::requested_incompatible_qos();
-const fdds::StatusMask kWriterMask = fdds::StatusMask::publication_matched()
-                                     << fdds::StatusMask::offered_deadline_missed()
-                                     << fdds::StatusMask::offered_incompatible_qos();
+// The statuses the diagnostics listeners handle; map readers are taken on their own thread (no data_available).
+const fdds::StatusMask kReaderMask = ros_dds::ReaderDiagnostics::mask(true);
+const fdds::StatusMask kMapReaderMask = ros_dds::ReaderDiagnostics::mask(false);
+const fdds::StatusMask kWriterMask = WriterDiagnostics::mask();
 
 /// The internal state starts at the constrained equilibrium of the operator's first poses (startup_settle.hpp),
 /// against the scene and the maps the pipeline holds now (the static ones, and a dynamic one if one came).
@@ -399,11 +394,10 @@ void CdikNode::stop() {
   if (n.loop_thread.joinable()) {
     n.loop_stop.store(true, std::memory_order_release);
     n.loop->requestWake();
-    n.loop_thread.join();                          // the loop writes the final zero-velocity command on its way out
-    if (n.command_relay) n.command_relay->stop();  // writes the final command if it is still waiting
+    n.loop_thread.join();  // the loop writes the final zero-velocity command on its way out
     spdlog::info("final zero-velocity command written after {} cycles", n.loop->cycles());
   }
-  if (n.command_relay) n.command_relay->stop();
+  if (n.command_relay) n.command_relay->stop();  // writes the final command if it is still waiting
   if (n.status) n.status->stopAndPublishFinal(1.0);
   if (n.command_writer != nullptr) n.command_writer->wait_for_acknowledgments(dds::toDuration(0.5));
   n.teardown();
