@@ -460,13 +460,21 @@ def _jazzy_fastrtps_beside(env, node):
     this namespace's one /dev/shm. Returns (monitor, listing)."""
     monitor = env.python(NODES / "cdik_monitor.py", [], name="jazzy_monitor")
     ros2.wait_for_output(monitor, "monitor up: rmw rmw_fastrtps_cpp", 20)
-    # Until the node's own topics are listed (/cdik/joint_command alone could be the monitor's subscription).
-    end = time.monotonic() + 20
+    return monitor, _listing_with_node_topics(env, node)
+
+
+def _listing_with_node_topics(env, node, timeout=20.0):
+    """Fresh `ros2 topic list` processes until one lists the node's own topics (/cdik/joint_command alone could be
+    the monitor's subscription), the node exits or `timeout` passes; returns the last listing. Retried because a
+    fresh Jazzy rmw_fastrtps participant beside another Jazzy one on this host misses the WHOLE graph (it lists
+    only its own /parameter_events and /rosout) in about 3 runs of 10 with --spin-time 1, cdik_node or an rclpy
+    talker alike (measured here; 1 in 10 with --spin-time 2)."""
+    end = time.monotonic() + timeout
     while True:
         listing = env.ros2(["topic", "list", "--spin-time", "2"], timeout=20)
         if {"/cdik/status", "/arm/target_pose"} <= set(listing.stdout.split()) or time.monotonic() > end \
                 or node.child.poll() is not None:
-            return monitor, listing
+            return listing
 
 
 def test_jazzy_fastrtps_beside_the_node(tmp_path):
@@ -492,7 +500,7 @@ def test_jazzy_fastrtps_beside_the_node(tmp_path):
             assert RATE_RANGE[0] <= rate <= RATE_RANGE[1], f"Jazzy node got {rate:.1f} Hz ({node_state(node)})"
             assert last["names"] == UR_JOINTS, last
             # One more short-lived Jazzy participant after the node has met the first: still no harm.
-            again = env.ros2(["topic", "list", "--spin-time", "1"], timeout=20)
+            again = _listing_with_node_topics(env, node)
             assert "/cdik/status" in again.stdout.split(), f"{again.stdout}\n{again.stderr}\n{node_state(node)}"
             assert node.child.poll() is None, node_state(node)
             print(f"\nJazzy rmw_fastrtps_cpp (SHM segments {segments}) beside cdik_node: {rate:.1f} Hz received; "
