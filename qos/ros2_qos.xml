@@ -65,10 +65,14 @@
     </subscriber>
 
     <!-- cdik's service endpoints: the services profile, deeper (several clients may be answered before the
-         first reply is acknowledged). -->
+         first reply is acknowledged). The reply writer offers MANUAL_BY_TOPIC liveliness (infinite lease, so
+         nothing to assert on a timer): a stronger offer than any client's AUTOMATIC request, and the only way
+         a DataWriter sends a heartbeat on demand (assert_liveliness), which the first reply to each Cyclone
+         DDS client needs ahead of it (components/ros_dds/include/cdik/ros_dds/service_server.hpp). -->
     <publisher profile_name="cdik_services_writer">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>100</depth></historyQos></topic>
-      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability><durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind></liveliness></qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </publisher>
     <subscriber profile_name="cdik_services_reader">

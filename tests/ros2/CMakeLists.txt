@@ -49,7 +49,7 @@ foreach(distro IN ITEMS humble jazzy)
       "ros_defaults.${distro}-${rmw}|${cli}::test_ros_defaults_drive_the_node[${distro}-${rmw}]||node")
     list(APPEND cdik_cli_timeouts "cli.${distro}-${rmw}|120")  # measured 17-36 s
     list(APPEND cdik_cli_timeouts "ros_defaults.${distro}-${rmw}|45")  # measured 8-13 s
-    # Skips (exit 77) unless CDIK_ROS2_REPEAT_CALLS=1: 20 `ros2 service call`s from new processes, all answered.
+    # 20 `ros2 service call`s from new processes, all answered (measured 12-30 s).
     list(APPEND cdik_ros2_cases
       "fresh_clients.${distro}-${rmw}|${cli}::test_every_fresh_client_gets_a_reply[${distro}-${rmw}]||node")
     list(APPEND cdik_cli_timeouts "fresh_clients.${distro}-${rmw}|240")  # 20 x 8 s at worst

@@ -10,8 +10,8 @@ rmw_cyclonedds_cpp): what issue 11 promises a ROS 2 user, checked on the printed
 - test_ros_defaults_drive_the_node[distro-rmw] (point 1): a default-QoS rclpy publisher and `ros2 topic pub` (stamp
   0) drive the node; default rclpy subscriptions get commands at 125 Hz and status; a publisher offering the 12 ms
   deadline is deadline-monitored, a default one is not.
-- test_every_fresh_client_gets_a_reply[distro-rmw] (only with CDIK_ROS2_REPEAT_CALLS=1): 20 `ros2 service call`s,
-  each from a new process, all answered (Humble's rmw_cyclonedds clients lose some replies today).
+- test_every_fresh_client_gets_a_reply[distro-rmw]: 20 `ros2 service call`s, each from a new process, all answered
+  with no retry (rmw_cyclonedds clients lost replies until the first reply to each got a heartbeat ahead of it).
 
 Each case runs in its own network + mount namespace with a private /dev/shm (run_ros2_pytest.sh; ctest does) and
 starts one cdik_node. "Default configuration": the node's file holds dds.domain_id and startup settings only, never
@@ -125,11 +125,6 @@ class Cli:
         a failure, not retried). AssertionError with the last output and the node's state otherwise."""
         key = tuple(a for a in args if not a.startswith("-"))[:2]
         end = time.monotonic() + deadline_s
-        # rmw_cyclonedds clients sometimes never take cdik's reply (open in issue 11, README "Real ROS 2"): a call
-        # killed by the timeout is retried there, with a shorter timeout, and counted in the retries.
-        lost_replies_known = self.env.rmw == "rmw_cyclonedds_cpp"
-        if lost_replies_known:
-            timeout = min(timeout, 8.0)
         attempt, done, text = 0, None, ""
         while True:
             spin = self.spins[min(attempt, len(self.spins) - 1)]
@@ -147,7 +142,7 @@ class Cli:
             self.retries.append((f"ros2 {' '.join(full)}", elapsed, f"rc {done.returncode}: {first_line}"))
             # Killed by the timeout: the command waited for something that never came (a reply, a message). That
             # is the failure to report, not a discovery delay to retry.
-            killed = done.returncode == ros2.TIMEOUT_RC and not lost_replies_known
+            killed = done.returncode == ros2.TIMEOUT_RC
             if time.monotonic() > end or self.node.child.poll() is not None or killed or not retry_if(text):
                 break
         raise AssertionError(f"{self.label}: {what}: `ros2 {' '.join(map(str, done.args[1:]))}` after {attempt} "
@@ -419,14 +414,14 @@ def jazzy_type_hash(build, type_name):
     return next(h["hash_string"] for h in data["type_hashes"] if h["type_name"] == type_name)
 
 
-@pytest.mark.skipif(os.environ.get("CDIK_ROS2_REPEAT_CALLS") != "1",
-                    reason="repetition test (~20-60 s): set CDIK_ROS2_REPEAT_CALLS=1")
 @pytest.mark.parametrize("distro,rmw", COMBOS, ids=IDS)
 def test_every_fresh_client_gets_a_reply(distro, rmw, tmp_path):
-    # `ros2 service call` from a new process, 20 times: every request must be answered. Measured on Humble's
-    # rmw_cyclonedds: 9 of 75 calls (and 8 of 62 `ros2 param get` with the daemon running) never got a reply from
-    # cdik_node and hung, while an rclpy node on rmw_cyclonedds answered 15 of 15; Fast DDS clients: 35 of 35 calls,
-    # 30 of 30 gets. Not in the default run: 20 calls take 10-50 s, and a run that shows no loss proves little.
+    # `ros2 service call` from a new process, 20 times: every request must be answered, no retry. Before the
+    # heartbeat ahead of the first reply to a Cyclone client (ros_dds/service_server.hpp), Humble's rmw_cyclonedds
+    # lost 9 of 75 and 1 of 40 replies, Jazzy's 1 of 20 (the capture: reply acknowledged by the client's
+    # participant, never delivered); after it 100 of 100 (Humble) and 60 of 60 (Jazzy). Fast DDS clients never
+    # lost one (35 of 35). 20 calls catch the old loss rate in roughly 4 runs of 10 on Humble: a regression test,
+    # not a proof.
     build = ros2.require_ros2(distro)
     ros2.require_cdik("cdik_node")
     domain = DOMAIN_CLI + 4 + COMBOS.index((distro, rmw))

@@ -14,6 +14,17 @@
 // directions is independent, and a VOLATILE reply written before that match is lost), or, when only the
 // requester's writer GUID is known, any reader of the requester's participant; after `match_timeout` it is
 // written anyway.
+//
+// The first reply to each rmw_cyclonedds client is also held until a heartbeat has gone ahead of it. Cyclone DDS
+// takes the FIRST heartbeat it processes from a non-Cyclone writer as "everything up to its last sequence number
+// is history" and drops that range for a VOLATILE reader. Fast DDS sends a new reader a heartbeat at match time,
+// but when cdik matches the client's reply reader before the client has discovered cdik's reply writer, that
+// heartbeat is discarded, and the next one is the one that goes out WITH the reply: the reply falls in the
+// "history" and the client waits forever (measured: 1 call in 40 from fresh Humble `ros2 service call`
+// processes; the capture showed the reply acknowledged by the client's participant and never delivered). The
+// client only sends once it has matched cdik's reply writer, so a heartbeat sent when its first request arrives
+// is processed as that first heartbeat and names only older replies. The reply writer's profile must offer
+// MANUAL_BY_TOPIC liveliness: DataWriter::assert_liveliness() sends a heartbeat only then.
 
 #include <fastdds/rtps/common/WriteParams.h>
 #include <spdlog/spdlog.h>
@@ -23,6 +34,7 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "cdik/ros_dds/diagnostics.hpp"
@@ -77,6 +89,10 @@ class ServiceServer {
   using Handler = std::function<Response(const Request&)>;
   using Clock = std::chrono::steady_clock;
 
+  /// How long the first reply to a Cyclone client waits behind the heartbeat sent ahead of it: enough for the
+  /// client to process that heartbeat first (it may come in on another socket than the reply).
+  static constexpr std::chrono::milliseconds kCycloneHeartbeatLead{20};
+
   ServiceServer(DdsEntities& dds, const std::string& node_fqn, WakeSignal* wake, Handler handler,
                 std::chrono::milliseconds match_timeout, const std::string& reader_profile = "cdik_services_reader",
                 const std::string& writer_profile = "cdik_services_writer")
@@ -122,15 +138,25 @@ class ServiceServer {
       reply.related.writer_guid(reply.exact_reader ? info.related_sample_identity.writer_guid() : writer);
       reply.related.sequence_number(info.sample_identity.sequence_number());
       reply.deadline = now + match_timeout_;
+      reply.not_before = now;
+      if (reply.cyclone && heartbeat_sent_to_.insert(writer).second) {
+        sendHeartbeatAhead();
+        reply.not_before = now + kCycloneHeartbeatLead;
+      }
       pending_.push_back(std::move(reply));
     }
     flush(now);
   }
 
-  /// When the oldest held reply must be written even without a match.
+  /// When serve() must run again without a wake-up: the end of a heartbeat lead, or when a held reply must be
+  /// written even without a match.
   std::optional<Clock::time_point> nextDeadline() const {
-    if (pending_.empty()) return std::nullopt;
-    return pending_.front().deadline;
+    std::optional<Clock::time_point> next;
+    for (const PendingReply& reply : pending_) {
+      const Clock::time_point due = reply.lead_over ? reply.deadline : std::min(reply.not_before, reply.deadline);
+      if (!next || due < *next) next = due;
+    }
+    return next;
   }
 
   eprosima::fastrtps::rtps::GUID_t requestReaderGuid() const { return request_reader_->guid(); }
@@ -144,7 +170,24 @@ class ServiceServer {
     bool cyclone = false;       // the client is rmw_cyclonedds's: the reply carries `header`
     CycloneRequestHeader header;
     Clock::time_point deadline;
+    Clock::time_point not_before;  // the end of the heartbeat lead (Cyclone clients' first reply)
+    bool lead_over = false;
   };
+
+  void sendHeartbeatAhead() {
+    const ReturnCode_t code = reply_writer_->assert_liveliness();
+    if (code != ReturnCode_t::RETCODE_OK) {
+      spdlog::warn("{}: no heartbeat ahead of a Cyclone client's first reply ({}); the reply may be lost",
+                   reply_topic_, returnCodeText(code));
+    }
+    // Forget the requesters that left (each `ros2` command is a new one).
+    if (heartbeat_sent_to_.size() > kRememberedRequesters) {
+      for (auto it = heartbeat_sent_to_.begin(); it != heartbeat_sent_to_.end();) {
+        it = request_events_->matched().contains(*it) ? std::next(it) : heartbeat_sent_to_.erase(it);
+      }
+    }
+  }
+  static constexpr std::size_t kRememberedRequesters = 64;
 
   bool readerReady(const PendingReply& reply) const {
     const eprosima::fastrtps::rtps::GUID_t& guid = reply.related.writer_guid();
@@ -154,6 +197,11 @@ class ServiceServer {
 
   void flush(Clock::time_point now) {
     for (auto it = pending_.begin(); it != pending_.end();) {
+      if (now < it->not_before) {
+        ++it;
+        continue;
+      }
+      it->lead_over = true;
       const bool ready = readerReady(*it);
       if (!ready && now < it->deadline) {
         ++it;
@@ -183,6 +231,7 @@ class ServiceServer {
   eprosima::fastdds::dds::DataReader* request_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* reply_writer_ = nullptr;
   std::deque<PendingReply> pending_;
+  std::set<eprosima::fastrtps::rtps::GUID_t> heartbeat_sent_to_;  // Cyclone request writers
 };
 
 }  // namespace cdik::ros_dds
