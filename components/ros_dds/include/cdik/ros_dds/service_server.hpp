@@ -177,8 +177,8 @@ class ServiceServer {
   void sendHeartbeatAhead() {
     const ReturnCode_t code = reply_writer_->assert_liveliness();
     if (code != ReturnCode_t::RETCODE_OK) {
-      spdlog::warn("{}: no heartbeat ahead of a Cyclone client's first reply ({}); the reply may be lost",
-                   reply_topic_, returnCodeText(code));
+      spdlog::warn("{}: no heartbeat ahead of a Cyclone client's first reply ({}); the reply may be lost", reply_topic_,
+                   returnCodeText(code));
     }
     // Forget the requesters that left (each `ros2` command is a new one).
     if (heartbeat_sent_to_.size() > kRememberedRequesters) {
