@@ -54,9 +54,11 @@ def main():
     try:
         if rs.spin_until(executor, lambda: s["receipt_monotonic"], args.wait):
             rs.say(NAME, "first command received")
-            s["command_writers"] = rs.graph_qos(node, args.topic)
             first = s["receipt_monotonic"][0]
             rs.spin_until(executor, lambda: stop or time.monotonic() - first >= args.duration, args.duration + 5)
+            # After listening, not before: the graph query runs on the spinning thread, and one took 334 ms on
+            # Jazzy while the depth-10 history overflowed (30 commands dropped by the subscriber itself).
+            s["command_writers"] = rs.graph_qos(node, args.topic)
             code = 0
         else:
             rs.say(NAME, "no command received")
