@@ -54,19 +54,47 @@ bool CommandRelay::publishCommand(const core::SceneVector& q, const core::SceneV
   next.q = q;
   next.qd = qd;
   next.stamp_realtime_ns = stamp_realtime_ns;
+  next.handover_monotonic_ns = monotonicNs();
   slot_.publish();
   wake_.notify();
   return true;
 }
 
+namespace {
+
+void keepLongest(std::atomic<std::int64_t>& longest, std::int64_t value) {
+  if (value > longest.load(std::memory_order_relaxed)) longest.store(value, std::memory_order_relaxed);
+}
+
+}  // namespace
+
 void CommandRelay::writePending() {
   if (!slot_.update()) return;
   const Command& command = slot_.front();
+  const std::int64_t write_start = monotonicNs();
   if (writer_.publishCommand(command.q, command.qd, command.stamp_realtime_ns)) {
     written_.fetch_add(1, std::memory_order_relaxed);
   } else {
     failed_.fetch_add(1, std::memory_order_relaxed);
   }
+  const std::int64_t write_end = monotonicNs();
+  keepLongest(longest_write_ns_, write_end - write_start);
+  keepLongest(longest_handover_ns_, write_start - command.handover_monotonic_ns);
+  if (last_write_end_ns_ != 0) {
+    const std::int64_t gap = write_end - last_write_end_ns_;
+    keepLongest(longest_gap_ns_, gap);
+    if (slow_gap_threshold_ns_ > 0 && gap > slow_gap_threshold_ns_) slow_gaps_.fetch_add(1, std::memory_order_relaxed);
+  }
+  last_write_end_ns_ = write_end;
+}
+
+CommandWriteTiming CommandRelay::writeTiming() const {
+  CommandWriteTiming timing;
+  timing.slow_gaps = slow_gaps_.load(std::memory_order_relaxed);
+  timing.longest_gap_s = static_cast<double>(longest_gap_ns_.load(std::memory_order_relaxed)) * 1e-9;
+  timing.longest_write_s = static_cast<double>(longest_write_ns_.load(std::memory_order_relaxed)) * 1e-9;
+  timing.longest_handover_s = static_cast<double>(longest_handover_ns_.load(std::memory_order_relaxed)) * 1e-9;
+  return timing;
 }
 
 void CommandRelay::run() {

@@ -257,6 +257,7 @@ void CdikNode::Impl::createEntities() {
                                                  config.controller_output.interface);
   if (config.command.writer_thread) {
     command_relay = std::make_unique<CommandRelay>(*command_sink, static_cast<Eigen::Index>(joint_names.size()));
+    command_relay->setSlowGapThreshold(deadline_s);
   }
   StatusCounters counters;
   counters.pose_deadline_misses = [this] {
@@ -265,6 +266,7 @@ void CdikNode::Impl::createEntities() {
     return total;
   };
   counters.command_deadline_misses = [this] { return command_diagnostics->deadlineMisses(); };
+  if (command_relay) counters.command_write_timing = [this] { return command_relay->writeTiming(); };
   status = std::make_unique<StatusPublisher>(status_writer, model, scene.scene_frame, config.status.rate, rejections,
                                              counters, config.logging.timing_csv);
   map_intake = std::make_unique<MapIntake>(std::move(map_readers), *obstacles, rejections);

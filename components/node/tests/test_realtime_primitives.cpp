@@ -8,10 +8,12 @@
 #include <thread>
 
 #include "cdik/node/clock.hpp"
+#include "cdik/node/command_relay.hpp"
 #include "cdik/node/event_ring.hpp"
 #include "cdik/node/latency_histogram.hpp"
 #include "cdik/node/latest_value_slot.hpp"
 #include "cdik/node/loop_wakeup.hpp"
+#include "cdik/node/node_config.hpp"
 
 namespace cdik::node {
 namespace {
@@ -203,6 +205,54 @@ TEST(LatencyHistogram, PercentilesFromBuckets) {
   histogram.record(-3.0);  // clamped into the first bucket
   histogram.record(1e9);   // overflow bucket
   EXPECT_DOUBLE_EQ(histogram.percentile(1.0), 100000.0);
+}
+
+// A sink whose write number `slow_write` takes `slow_for`: the DDS write() the relay times.
+class SlowSink final : public CommandSink {
+ public:
+  SlowSink(int slow_write, std::chrono::milliseconds slow_for) : slow_write_(slow_write), slow_for_(slow_for) {}
+  bool publishCommand(const core::SceneVector&, const core::SceneVector&, std::int64_t) noexcept override {
+    if (++writes_ == slow_write_) std::this_thread::sleep_for(slow_for_);
+    return true;
+  }
+  int writes() const { return writes_.load(); }
+
+ private:
+  int slow_write_;
+  std::chrono::milliseconds slow_for_;
+  std::atomic<int> writes_{0};
+};
+
+CommandWriteTiming relayTiming(SlowSink& sink, double threshold_s) {
+  CommandRelay relay(sink, 6);
+  relay.setSlowGapThreshold(threshold_s);
+  relay.start(defaultNodeConfig().loop);
+  const core::SceneVector q = core::SceneVector::Zero(6);
+  for (int i = 0; i < 20; ++i) {
+    relay.publishCommand(q, q, i);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  relay.stop();
+  return relay.writeTiming();
+}
+
+TEST(CommandRelay, ASlowWriteIsCountedAsAGapOverTheThreshold) {
+  SlowSink sink(5, std::chrono::milliseconds(30));
+  const CommandWriteTiming timing = relayTiming(sink, 0.015);
+  // Up to the slow write each paced command, then the newest of those handed over meanwhile.
+  EXPECT_GE(sink.writes(), 6) << "the relay wrote the paced commands";
+  EXPECT_GE(timing.slow_gaps, 1u);  // more only if this host also stalled the relay over 15 ms
+  EXPECT_GE(timing.longest_write_s, 0.030);
+  EXPECT_GE(timing.longest_gap_s, 0.030);
+  EXPECT_GE(timing.longest_handover_s, 0.0);
+}
+
+TEST(CommandRelay, PacedWritesMakeNoSlowGap) {
+  SlowSink sink(-1, std::chrono::milliseconds(0));
+  const CommandWriteTiming timing = relayTiming(sink, 1.0);  // far over 2 ms plus any scheduling delay here
+  EXPECT_EQ(timing.slow_gaps, 0u);
+  EXPECT_LT(timing.longest_write_s, 1.0);
+  EXPECT_GT(timing.longest_gap_s, 0.0);
 }
 
 }  // namespace

@@ -60,6 +60,7 @@ MAX_ADOPTION_CYCLES = 2
 # ~0.1 ms, while other test sessions ran): as the Cyclone scenario does (interop.MAX_MISSES), a few node-side gaps
 # are tolerated when the loop woke late, never one of cdik's own compute (the cycle's CPU time over the period).
 MAX_HOST_STALL_GAPS = interop.MAX_MISSES
+LATE_WAKE_S = 0.001    # a loop wake-up later than this is a host stall (the node logs it so: ControlLoop's threshold)
 
 
 def cdik_msgs_overlay(build):
@@ -360,16 +361,33 @@ def check(result, report):
     report["command writer's offered-deadline misses while subscribed (Status)"] = writer_misses
     # Each with the loop's wake-up lateness in the status period before it (the node logs such a late wake-up as
     # "host stall, not cdik's compute"): a loop woken ~4 ms late leaves the write-to-write gap over 12 ms.
-    late_wakes = []
+    # And whether the subscriber saw a gap over the deadline in that period at all: Fast DDS counts a miss when its
+    # deadline timer fires, on its event thread, and a late event thread counts one although the writes went out
+    # on time (the receipts show no gap). A miss with a receipt gap and a loop woken on time is cdik's.
+    receipts = received["receipt_monotonic"]
+    late_wakes, causes = [], []
     for before, after in zip(listened, listened[1:]):
         if after["command_deadline_miss_count"] > before["command_deadline_miss_count"]:
-            near = [c.lateness_us for c in cycles
-                    if before["monotonic"] - 0.05 <= c.wake_monotonic <= after["monotonic"]]
-            late_wakes.append(round(max(near, default=0.0)))
+            start, end = before["monotonic"] - 0.05, after["monotonic"]
+            near = [c.lateness_us for c in cycles if start <= c.wake_monotonic <= end]
+            lateness = max(near, default=0.0)
+            late_wakes.append(round(lateness))
+            seen = any(b - a > DEADLINE_S for a, b in zip(receipts, receipts[1:]) if start <= b and a <= end)
+            causes.append("not seen by the subscriber (deadline timer late)" if not seen
+                          else "host stall of the loop" if lateness * 1e-6 > LATE_WAKE_S
+                          else "cdik")
+    # The node's own account of its writes (cdik-cmd-write's timing, logged when a write-to-write gap passes the
+    # deadline): the last such line, or none.
+    write_gaps = [line.split("] ", 3)[-1] for line in result["node_log"].splitlines() if "command writes (" in line]
+    report["  the command relay's slow write gaps (node log, last)"] = write_gaps[-1] if write_gaps else "none"
     report["  the loop's worst wake-up lateness before each (us)"] = late_wakes
+    report["  the cause of each"] = causes
     report["  the same, whole run (the last status)"] = rows[-1]["command_deadline_miss_count"]
-    expect(writer_misses <= MAX_HOST_STALL_GAPS, f"the command writer missed its offered deadline {writer_misses} "
-                                                "time(s) while the subscriber listened")
+    expect("cdik" not in causes, f"the command writer missed its offered deadline with the loop on time and the "
+                                 f"subscriber seeing the gap: {list(zip(late_wakes, causes))}")
+    expect(causes.count("host stall of the loop") <= MAX_HOST_STALL_GAPS,
+           f"the command writer missed its offered deadline in {causes.count('host stall of the loop')} host "
+           f"stalls of the loop while the subscriber listened")
     report["node overrun_count"] = rows[-1]["overrun_count"]
     # -------- both operator QoS profiles drove the node (targets valid throughout, either side of the hand-over).
     start, end, switch = operator["play_start_monotonic"], operator["play_end_monotonic"], operator["switch_monotonic"]

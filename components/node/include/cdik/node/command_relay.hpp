@@ -18,6 +18,15 @@
 
 namespace cdik::node {
 
+/// How the relay's writes went: what tells a late write of cdik's own (its thread or Fast DDS's write()) from a
+/// deadline miss that Fast DDS counted late or a delivery delay further on.
+struct CommandWriteTiming {
+  std::uint64_t slow_gaps = 0;      ///< write-to-write intervals over the gap threshold (the offered deadline)
+  double longest_gap_s = 0.0;       ///< the longest write-to-write interval, s
+  double longest_write_s = 0.0;     ///< the longest DDS write() call, s
+  double longest_handover_s = 0.0;  ///< the longest time from the loop's hand-over to the write's start, s
+};
+
 class CommandRelay final : public CommandSink {
  public:
   /// `writer` does the DDS write on the relay thread; it must outlive the relay.
@@ -35,6 +44,11 @@ class CommandRelay final : public CommandSink {
   bool publishCommand(const core::SceneVector& q, const core::SceneVector& qd,
                       std::int64_t stamp_realtime_ns) noexcept override;
 
+  /// Write-to-write intervals longer than this count as slow gaps (set before start(); 0: none counted).
+  void setSlowGapThreshold(double seconds) { slow_gap_threshold_ns_ = static_cast<std::int64_t>(seconds * 1e9); }
+  /// Any thread; the figures since the start.
+  CommandWriteTiming writeTiming() const;
+
   std::uint64_t written() const { return written_.load(std::memory_order_relaxed); }
   std::uint64_t failedWrites() const { return failed_.load(std::memory_order_relaxed); }
 
@@ -43,6 +57,7 @@ class CommandRelay final : public CommandSink {
     core::SceneVector q;
     core::SceneVector qd;
     std::int64_t stamp_realtime_ns = 0;
+    std::int64_t handover_monotonic_ns = 0;
   };
 
   void run();
@@ -55,6 +70,13 @@ class CommandRelay final : public CommandSink {
   std::atomic<int> go_{0};  // 1: run, -1: abandon (the policy could not be applied)
   std::atomic<std::uint64_t> written_{0};
   std::atomic<std::uint64_t> failed_{0};
+  // Write timing: written by the relay thread only (relaxed: figures for logs), read by any.
+  std::int64_t slow_gap_threshold_ns_ = 0;
+  std::int64_t last_write_end_ns_ = 0;  // relay thread only
+  std::atomic<std::uint64_t> slow_gaps_{0};
+  std::atomic<std::int64_t> longest_gap_ns_{0};
+  std::atomic<std::int64_t> longest_write_ns_{0};
+  std::atomic<std::int64_t> longest_handover_ns_{0};
   std::thread thread_;
 };
 

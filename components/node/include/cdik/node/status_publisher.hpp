@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cdik/core/scene_model.hpp"
+#include "cdik/node/command_relay.hpp"
 #include "cdik/node/control_loop.hpp"
 #include "cdik/node/input_rejections.hpp"
 #include "cdik_msgs/msg/Status.h"
@@ -26,6 +27,8 @@ namespace cdik::node {
 struct StatusCounters {
   std::function<std::uint64_t()> pose_deadline_misses;     ///< requested deadline missed, all pose readers
   std::function<std::uint64_t()> command_deadline_misses;  ///< offered deadline missed, the command writer
+  /// The command relay's write timing (command.writer_thread); unset without a relay.
+  std::function<CommandWriteTiming()> command_write_timing;
 };
 
 class StatusPublisher {
@@ -49,6 +52,7 @@ class StatusPublisher {
  private:
   void run();
   void drainEvents();
+  void reportWriteTiming();
   void drainTiming();
   std::string pairText(int pair, int body_a) const;
 
@@ -65,6 +69,8 @@ class StatusPublisher {
   std::mutex phase_mutex_;
   std::string startup_phase_ = "starting";
   cdik_msgs::msg::dds_::Status_ status_;
+  std::uint64_t slow_write_gaps_logged_ = 0;
+  std::int64_t slow_write_log_ns_ = 0;
   std::uint64_t late_wakeups_logged_ = 0;
   std::int64_t late_wakeup_log_ns_ = 0;
   std::uint64_t step_changes_ = 0;
