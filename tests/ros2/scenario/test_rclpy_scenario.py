@@ -9,9 +9,10 @@ min distance >= rho0 - 1.5 mm, median within 1.5 mm of each rho0 once settled.
 test_across_namespaces: the same with cdik_node in one network namespace and every ROS 2 process in another,
 joined by a veth pair (tests/interop/netns.py), discovery by multicast (ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET); the
 traffic must cross the link. On ACROSS = Jazzy + rmw_fastrtps_cpp (Fast DDS 2.14 against cdik's 2.9, UDP only):
-Jazzy's default rmw_cyclonedds_cpp would be the first choice, but two of its participants in the domain abort
-cdik_node's Fast DDS 2.9.1 today (test_scenario[jazzy-cyclonedds] shows it on one host); switch ACROSS once that
-is fixed.
+Jazzy's default rmw_cyclonedds_cpp would be the first choice, but its participants in the other namespace abort
+cdik_node's Fast DDS 2.9.1 today (measured: ACROSS set to Jazzy Cyclone, the node died after 1.6 s on the
+OutputTrafficManager.hpp:87 assertion; on one host the node's same-host output channels prevent it, README "Real
+ROS 2"); switch ACROSS once that is fixed.
 
 Run through ctest (tests/ros2/run_ros2_pytest.sh: one case per network + mount namespace); by hand, the cases use
 distinct domains.
