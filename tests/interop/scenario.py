@@ -314,14 +314,16 @@ def check_scenario(result, report, box_scenario=True):
     assert listener["position_limit_violations"] == 0 and listener["velocity_limit_violations"] == 0, listener
     assert listener["max_abs_velocity"] > 1e-3, "the arm never moved"
     # Deadline: the requested deadline of the Python reader (Cyclone's own count, not Python's timing) and the
-    # node's offered deadline on its command writer (its count, on the status): none caused by cdik's compute,
-    # at most MAX_MISSES from host stalls.
+    # gaps between receipts: none caused by cdik's compute, at most MAX_MISSES from host stalls.
     last = rows[-1]
     report["node command_deadline_miss_count"] = last["command_deadline_miss_count"]
     report["node overrun_count"] = last["overrun_count"]
     own = [line for line in result["node_log"].splitlines() if "overrun" in line and "cdik's own compute" in line]
     assert not own, "cycles overran on cdik's own compute:\n" + "\n".join(own[:5])
-    assert last["command_deadline_miss_count"] <= MAX_MISSES, f"the node missed its command deadline: {last}"
+    # What arrived decides, not the writer's own count: Fast DDS counts an offered-deadline miss when its deadline
+    # timer fires on its event thread, and a late event thread counts misses with no gap on the wire (measured in
+    # tests/ros2's rclpy scenario: counted misses with no receipt gap over 12 ms). The count is reported above.
+    assert listener["gaps_over_deadline_receipt"] <= MAX_MISSES, f"commands more than 12 ms apart: {listener}"
     assert listener["requested_deadline_missed"] <= MAX_MISSES, f"the Python listener saw deadline misses: {listener}"
     # Parameters: each change accepted, one event each (plus the start-up event), each on /cdik.
     report["parameter events received"] = len(params["events"])
