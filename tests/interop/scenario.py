@@ -13,6 +13,7 @@ A "host" is a way to start processes: on this host, or inside a network namespac
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -294,6 +295,13 @@ def clearance_at(t, sent_at, changes):
     return min([in_effect_then] + since)
 
 
+def relay_write_gaps(node_log):
+    """The command relay's write-to-write gaps over the offered deadline, from the node's last report of them
+    ("command writes (cdik-cmd-write): N write-to-write gap(s) ..."); 0 when it logged none."""
+    counts = re.findall(r"command writes \(cdik-cmd-write\): (\d+) write-to-write gap", node_log)
+    return int(counts[-1]) if counts else 0
+
+
 def check_scenario(result, report, box_scenario=True):
     """The issue's assertions on what Python received. `report` collects the measured figures. Without
     `box_scenario` (another map than the box) the distances are only checked against rho0 - tolerance."""
@@ -320,9 +328,13 @@ def check_scenario(result, report, box_scenario=True):
     report["node overrun_count"] = last["overrun_count"]
     own = [line for line in result["node_log"].splitlines() if "overrun" in line and "cdik's own compute" in line]
     assert not own, "cycles overran on cdik's own compute:\n" + "\n".join(own[:5])
-    # What arrived decides, not the writer's own count: Fast DDS counts an offered-deadline miss when its deadline
-    # timer fires on its event thread, and a late event thread counts misses with no gap on the wire (measured in
-    # tests/ros2's rclpy scenario: counted misses with no receipt gap over 12 ms). The count is reported above.
+    # The node's side: its own account of late writes (the command relay logs each write-to-write gap over the
+    # offered deadline), not Fast DDS's offered-deadline count, which its deadline timer keeps on its event thread:
+    # a late event thread counts misses with no gap on the wire (measured in tests/ros2's rclpy scenario; the
+    # fresh clone's CI failed on 4 counted with 2 receipt gaps, both a host stall of the loop). Reported above.
+    report["node's late command writes (its log)"] = late_writes = relay_write_gaps(result["node_log"])
+    assert late_writes <= MAX_MISSES, f"the node wrote {late_writes} commands more than 12 ms after the previous"
+    # And what arrived.
     assert listener["gaps_over_deadline_receipt"] <= MAX_MISSES, f"commands more than 12 ms apart: {listener}"
     assert listener["requested_deadline_missed"] <= MAX_MISSES, f"the Python listener saw deadline misses: {listener}"
     # Parameters: each change accepted, one event each (plus the start-up event), each on /cdik.

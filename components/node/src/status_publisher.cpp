@@ -96,7 +96,7 @@ void StatusPublisher::stopAndPublishFinal(double ack_timeout_s) {
   if (thread_.joinable()) thread_.join();
   publishOnce();
   drainEvents();
-  reportWriteTiming();
+  reportWriteTiming(/*last_account=*/true);
   drainTiming();
   if (timing_csv_.is_open()) timing_csv_.flush();
   const auto result = writer_->wait_for_acknowledgments(dds::toDuration(ack_timeout_s));
@@ -196,13 +196,13 @@ void StatusPublisher::publishOnce() {
   }
 }
 
-void StatusPublisher::reportWriteTiming() {
+void StatusPublisher::reportWriteTiming(bool last_account) {
   if (!counters_.command_write_timing) return;
   const CommandWriteTiming timing = counters_.command_write_timing();
   if (timing.slow_gaps == slow_write_gaps_logged_) return;
   // The first at once, then at most once a second (they come in bursts under host load).
   const std::int64_t now = monotonicNs();
-  if (slow_write_gaps_logged_ != 0 && now - slow_write_log_ns_ < kNanosPerSecond) return;
+  if (!last_account && slow_write_gaps_logged_ != 0 && now - slow_write_log_ns_ < kNanosPerSecond) return;
   spdlog::warn(
       "command writes (cdik-cmd-write): {} write-to-write gap(s) over the offered deadline so far; longest gap "
       "{:.2f} ms, longest write() {:.2f} ms, longest hand-over from the loop {:.2f} ms",

@@ -15,14 +15,7 @@
 #include "cdik/core/scene_file.hpp"
 #include "cdik/obstacles/obstacle_ingestor.hpp"
 #include "support/query_fixtures.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define CDIK_UNDER_SANITIZER 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
-#define CDIK_UNDER_SANITIZER 1
-#endif
-#endif
+#include "support/sanitizer.hpp"
 
 #ifndef CDIK_UNDER_SANITIZER
 extern "C" {

@@ -5,6 +5,7 @@
 #include <fcl/geometry/shape/sphere.h>
 
 #include <atomic>
+#include <cstdio>
 #include <thread>
 
 #include "cdik/core/ik_search.hpp"
@@ -13,6 +14,7 @@
 #include "cdik/core/scene_file.hpp"
 #include "cdik/obstacles/obstacle_ingestor.hpp"
 #include "support/octomap_fixtures.hpp"
+#include "support/sanitizer.hpp"
 
 namespace cdik::obstacles {
 namespace {
@@ -185,7 +187,12 @@ TEST(ObstacleIngestor, MapsSwapUnderARunningLoop) {
   EXPECT_EQ(last_sequence.load(), status.accepted) << "the newest map is the one in use";
   EXPECT_FALSE(sequence_went_back.load());
   EXPECT_EQ(overruns.load(), 0);
-  EXPECT_LT(worst_acquire_us.load(), 500.0);  // two atomic exchanges; the margin is for preemption
+#ifndef CDIK_UNDER_SANITIZER
+  // Two atomic exchanges; the margin is for preemption. Not under a sanitizer: its instrumentation on a loaded
+  // 2-core host made one acquire 2 ms (the fresh clone's ASan run), which says nothing about the code.
+  EXPECT_LT(worst_acquire_us.load(), 500.0);
+#endif
+  std::printf("worst acquire %.1f us over %ld cycles\n", worst_acquire_us.load(), cycles.load());
   EXPECT_GT(cycles.load(), 200);
 }
 

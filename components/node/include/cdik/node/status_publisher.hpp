@@ -52,7 +52,9 @@ class StatusPublisher {
  private:
   void run();
   void drainEvents();
-  void reportWriteTiming();
+  /// Logs the relay's late writes when their count grew: at once the first time, then at most once a second;
+  /// `last_account`: now, whatever the last log's time (the stop's last account).
+  void reportWriteTiming(bool last_account = false);
   void drainTiming();
   std::string pairText(int pair, int body_a) const;
 
