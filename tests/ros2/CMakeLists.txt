@@ -58,8 +58,10 @@ endforeach()
 # The crash demonstration skips (exit 77) unless CDIK_ROS2_CRASH_DEMO=1 is in ctest's environment.
 list(APPEND cdik_ros2_cases
   "jazzy_fastrtps_beside_the_node|${cli}::test_jazzy_fastrtps_beside_the_node||node"
-  "jazzy_fastrtps_crash_demo|${cli}::test_jazzy_fastrtps_crash_demo||node")
-list(APPEND cdik_cli_timeouts "jazzy_fastrtps_beside_the_node|40" "jazzy_fastrtps_crash_demo|40")  # 8-11 s
+  "jazzy_fastrtps_crash_demo|${cli}::test_jazzy_fastrtps_crash_demo||node"
+  "jazzy_cyclonedds_on_another_host|${cli}::test_jazzy_cyclonedds_on_another_host||node")
+list(APPEND cdik_cli_timeouts "jazzy_fastrtps_beside_the_node|40" "jazzy_fastrtps_crash_demo|40"  # 8-11 s
+  "jazzy_cyclonedds_on_another_host|60")
 foreach(entry IN LISTS cdik_ros2_cases)
   string(REPLACE "|" ";" fields "${entry}")
   list(GET fields 0 name)

@@ -3,10 +3,10 @@ demand (CDIK_ROS2_KNOWN_DEFECTS=1) so that each shows again, and shows when it i
 
 None at present. The one this file held: Debian 12's Fast DDS 2.9.1 aborted in its statistics code
 (OutputTrafficManager.hpp:87, `it != collection_.end()`) as soon as two ROS 2 Jazzy rmw_cyclonedds_cpp participants
-were on the domain on this host (eProsima/Fast-DDS#5704, fixed upstream in 2.10 and later). cdik now opens the
-output channels of the localhost ports of participants 0..9 at creation (cdik/ros_dds/participant.cpp,
-openSameHostOutputChannels), and the Jazzy Cyclone cases of test_cdik_cli.py and the scenario run again. Peers on
-other hosts with that configuration are not covered by it (README, "Real ROS 2").
+were on the domain (eProsima/Fast-DDS#5704, fixed upstream in 2.10 and later). cdik's UDP transport now selects
+each remote reader's unicast locators, so Fast DDS opens them before it sends there
+(cdik/ros_dds/src/unicast_udp_transport.hpp); the Jazzy Cyclone cases of test_cdik_cli.py (one host and
+test_jazzy_cyclonedds_on_another_host) and the scenario (both) run.
 """
 import os
 

@@ -414,10 +414,11 @@ class Ros2Env:
     on one /dev/shm abort the 2.9.1 side, README of ros2-jazzy).
     overlays: install prefixes of packages built on this tree (build_ros2_package); their local_setup.bash is
     sourced after the tree's setup.bash.
+    prefix: a command every process is started under, e.g. `ip netns exec <ns>` (tests/interop/netns.py hosts).
     """
 
     def __init__(self, build, rmw, domain_id, log_dir, fastdds_builtin_transports=None, extra_env=None,
-                 overlays=()):
+                 overlays=(), prefix=()):
         if rmw not in RMWS:
             raise ValueError(f"rmw must be one of {RMWS}, not {rmw!r}")
         if not 0 <= int(domain_id) <= 232:  # beyond 232 the RTPS ports pass 65535 (ros2-jazzy README)
@@ -438,6 +439,7 @@ class Ros2Env:
             env["FASTDDS_BUILTIN_TRANSPORTS"] = fastdds_builtin_transports
         env.update(extra_env or {})
         self.env = env
+        self.prefix = [str(p) for p in prefix]
         self._children = []
         self._daemon_used = False
 
@@ -458,13 +460,13 @@ class Ros2Env:
             args.insert(verb_at[1] + 1, "--no-daemon")  # right after the verb: an option of the verb's parser
         if key in _daemon_spawning_verbs(self.build.prefix):
             self._daemon_used = True
-        return run(["ros2", *args], timeout, env=self.env)
+        return run([*self.prefix, "ros2", *args], timeout, env=self.env)
 
     def python(self, script, args=(), name=None):
         """Starts `/usr/bin/python3 script args...` (an rclpy node) as a Child in its own process group, output in
         the log folder."""
         name = name or f"{Path(script).stem}-{len(self._children)}"
-        child = start_process([DEBIAN_PYTHON, script, *args], self.log_dir, name, env=self.env)
+        child = start_process([*self.prefix, DEBIAN_PYTHON, script, *args], self.log_dir, name, env=self.env)
         self._children.append(child)
         return child
 
@@ -477,7 +479,7 @@ class Ros2Env:
         for child in self._children:
             self.stop(child)
         if self._daemon_used:
-            run(["ros2", "daemon", "stop"], 15, env=self.env)
+            run([*self.prefix, "ros2", "daemon", "stop"], 15, env=self.env)
             self._daemon_used = False
 
     def __enter__(self):
@@ -606,8 +608,9 @@ class CdikNode:
     """The real cdik_node on a domain, UDP only (`cdik_participant_udp`, the same transports as the default
     `cdik_participant` under its older name)."""
 
-    def __init__(self, domain_id, log_dir, profile="cdik_participant_udp", extra_yaml=""):
+    def __init__(self, domain_id, log_dir, profile="cdik_participant_udp", extra_yaml="", prefix=()):
         self.exe = cdik_executable("cdik_node")
+        self.prefix = [str(p) for p in prefix]  # as Ros2Env's
         if self.exe is None:
             raise FileNotFoundError("cdik_node is not built")
         self.log_dir = Path(log_dir)
@@ -620,7 +623,8 @@ class CdikNode:
     def start(self):
         # The caller's DDS settings (a FASTRTPS_DEFAULT_PROFILES_FILE, say) must not change the node's transports.
         env = {k: v for k, v in os.environ.items() if not re.match(r"^(FASTRTPS_|FASTDDS_|ROS_|RMW_)", k)}
-        self.child = start_process([self.exe, "--config", self.config], self.log_dir, "cdik_node", env=env)
+        self.child = start_process([*self.prefix, self.exe, "--config", self.config], self.log_dir, "cdik_node",
+                                   env=env)
         return self
 
     def output(self):

@@ -42,7 +42,7 @@ COMBOS = [(distro, rmw) for distro in ros2.DISTROS for rmw in ros2.RMWS]
 SHORT = {"rmw_fastrtps_cpp": "fastrtps", "rmw_cyclonedds_cpp": "cyclonedds"}
 IDS = [f"{d}-{SHORT[r]}" for d, r in COMBOS]
 # Domains of their own (the harness uses 60-89): cases run without a namespace (plain pytest) stay apart too.
-DOMAIN_CLI, DOMAIN_BESIDE, DOMAIN_CRASH, DOMAIN_DEFAULTS = 100, 110, 111, 120
+DOMAIN_CLI, DOMAIN_BESIDE, DOMAIN_CRASH, DOMAIN_ACROSS, DOMAIN_DEFAULTS = 100, 110, 111, 112, 120
 
 # --spin-time of the graph verbs, by attempt. Measured time for a new rclpy node to see /cdik in its graph (8 runs
 # each, with the graph writer's 100 ms heartbeats): Humble rmw_cyclonedds 0.06-1.04 s (a plain rclpy node on Humble's
@@ -86,8 +86,8 @@ class DefaultCdikNode(ros2.CdikNode):
     nothing else, so the default participant profile is the one that runs (the harness's CdikNode always names
     one)."""
 
-    def __init__(self, domain_id, log_dir, extra_yaml=""):
-        super().__init__(domain_id, log_dir)
+    def __init__(self, domain_id, log_dir, extra_yaml="", prefix=()):
+        super().__init__(domain_id, log_dir, prefix=prefix)
         self.config.write_text(f"dds: {{domain_id: {int(domain_id)}}}\n{extra_yaml}")
         assert "participant_profile" not in self.config.read_text()
 
@@ -503,6 +503,50 @@ def test_jazzy_fastrtps_beside_the_node(tmp_path):
         output = node.output()
         assert "segment_manager.hpp" not in output and "Assertion" not in output, output
         assert node.stop() == 0, f"cdik_node did not end cleanly:\n{node.output()[-2000:]}"
+
+
+def test_jazzy_cyclonedds_on_another_host(tmp_path):
+    # ROS 2 Jazzy's default RMW on another host (network namespace) than the node: a monitor node and `ros2 topic
+    # list`, each a participant whose readers share the SPDP multicast group. Before the node's UDP transport
+    # selected unicast locators (ros_dds/src/unicast_udp_transport.hpp) this aborted it within 2 s (Fast DDS 2.9.1,
+    # OutputTrafficManager.hpp:87); on one host the same peers aborted it too (the jazzy-cyclonedds cases above).
+    ros2.require_ros2("jazzy")
+    ros2.require_cdik("cdik_node")
+    sys.path.insert(0, str(HERE.parent / "interop"))
+    import netns  # tests/interop
+    reason = netns.unavailable_reason()
+    if reason:
+        pytest.skip(reason)
+    with netns.TwoHosts(f"c{os.getpid() % 100000}", multicast=True) as hosts:
+        with DefaultCdikNode(DOMAIN_ACROSS, tmp_path / "cdik", "startup: {first_pose_wait: 0.0}\n",
+                             prefix=hosts.host("node").prefix) as node:
+            ros2.wait_for_output(node.child, r"loop running", 15)
+            before = hosts.link_bytes()
+            with ros2.Ros2Env(ros2.require_ros2("jazzy"), "rmw_cyclonedds_cpp", DOMAIN_ACROSS, tmp_path / "ros",
+                              extra_env={"ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"},
+                              prefix=hosts.host("peer").prefix) as env:
+                monitor = env.python(NODES / "cdik_monitor.py", [], name="jazzy_cyclone_monitor")
+                ros2.wait_for_output(monitor, "monitor up: rmw rmw_cyclonedds_cpp", 20)
+                listing = _listing_with_node_topics(env, node)
+                assert {"/cdik/status", "/arm/target_pose"} <= set(listing.stdout.split()), \
+                    f"`ros2 topic list` (Jazzy, cyclonedds, other host):\n{listing.stdout}\n{listing.stderr}\n" \
+                    f"{node_state(node)}"
+                wait_record(monitor, "commands", lambda r: r["count"] > 0, 15,
+                            f"the Jazzy rmw_cyclonedds node on the other host receives commands ({node_state(node)})")
+                rate, _, last = command_rate(monitor, 3.0)
+                assert RATE_RANGE[0] <= rate <= RATE_RANGE[1], f"got {rate:.1f} Hz ({node_state(node)})"
+                assert last["names"] == UR_JOINTS, last
+                again = _listing_with_node_topics(env, node)
+                assert "/cdik/status" in again.stdout.split(), f"{again.stdout}\n{again.stderr}\n{node_state(node)}"
+                assert node.child.poll() is None, node_state(node)
+            received, sent = (now - then for now, then in zip(hosts.link_bytes(), before))
+            # 3 s of 125 Hz commands at least crossed the link (the node sends them nowhere else).
+            assert sent > 100_000, f"only {sent} B left the node's host"
+            print(f"\nJazzy rmw_cyclonedds_cpp on another host: {rate:.1f} Hz received; {sent} B sent / {received} B "
+                  f"received over the link")
+            output = node.output()
+            assert "Assertion" not in output, output
+            assert node.stop() == 0, f"cdik_node did not end cleanly:\n{node.output()[-2000:]}"
 
 
 @pytest.mark.skipif(os.environ.get("CDIK_ROS2_CRASH_DEMO") != "1",

@@ -8,11 +8,9 @@ default-QoS subscriber, no command gap of cdik's making, each change adopted wit
 min distance >= rho0 - 1.5 mm, median within 1.5 mm of each rho0 once settled.
 test_across_namespaces: the same with cdik_node in one network namespace and every ROS 2 process in another,
 joined by a veth pair (tests/interop/netns.py), discovery by multicast (ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET); the
-traffic must cross the link. On ACROSS = Jazzy + rmw_fastrtps_cpp (Fast DDS 2.14 against cdik's 2.9, UDP only):
-Jazzy's default rmw_cyclonedds_cpp would be the first choice, but its participants in the other namespace abort
-cdik_node's Fast DDS 2.9.1 today (measured: ACROSS set to Jazzy Cyclone, the node died after 1.6 s on the
-OutputTrafficManager.hpp:87 assertion; on one host the node's same-host output channels prevent it, README "Real
-ROS 2"); switch ACROSS once that is fixed.
+traffic must cross the link. ACROSS = Jazzy + rmw_cyclonedds_cpp, Jazzy's default RMW (its participants on another
+host aborted cdik_node's Fast DDS 2.9.1 until the node's UDP transport selected unicast locators, README "Real ROS
+2").
 
 Run through ctest (tests/ros2/run_ros2_pytest.sh: one case per network + mount namespace); by hand, the cases use
 distinct domains.
@@ -31,7 +29,7 @@ import netns  # tests/interop, on the path through rclpy_scenario
 COMBOS = [(distro, rmw) for distro in ros2.DISTROS for rmw in ros2.RMWS]
 SHORT = {"rmw_fastrtps_cpp": "fastrtps", "rmw_cyclonedds_cpp": "cyclonedds"}
 DOMAIN_BASE = 120  # 120..124
-ACROSS = ("jazzy", "rmw_fastrtps_cpp")
+ACROSS = ("jazzy", "rmw_cyclonedds_cpp")
 
 
 def _run_and_check(tmp_path, distro, rmw, domain, report, measure=None, **where):
