@@ -1,7 +1,6 @@
 #!/usr/bin/env bash
-# The one test command: installs what is missing, builds, runs every test (unit, integration, interop, real ROS 2,
-# the find_package check; the rclpy scenario of tests/ros2/scenario is `ctest -L ros2_scenario`). Exits non-zero on
-# any failure. Benchmarks and soaks are separate
+# The one test command: installs what is missing, builds, runs every test (unit, integration, interop, real ROS 2
+# with the rclpy scenario, the find_package check). Exits non-zero on any failure. Benchmarks and soaks are separate
 # (deploy/bench.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -15,8 +14,9 @@ mkdir -p "$(dirname "$build_dir")"
 # that fails twice fails the run; ctest's output names every rerun.
 ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -LE "benchmark|ros2" \
   --repeat until-pass:2
-# Against real ROS 2 (tests/ros2; each case takes the cdik_ros2 lock, so one at a time). A case that fails is run
-# once more: a fresh `ros2` process sometimes does not see /cdik's node name within its spin ("Node not found",
-# open in issue 11); a case that fails twice fails the run.
-ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -L ros2 -LE ros2_scenario \
+# Against real ROS 2 (tests/ros2, the rclpy scenario included; each case takes the cdik_ros2 lock, so one at a
+# time). A case that fails is run once more: a fresh `ros2` process sometimes does not see /cdik's node name within
+# its spin ("Node not found", README "Real ROS 2"), and the scenario bounds the host's stalls as the interop cases
+# do; a case that fails twice fails the run.
+ctest --test-dir "$build_dir" --output-on-failure -j "${CDIK_TEST_JOBS:-2}" --timeout 600 -L ros2 \
   --repeat until-pass:2

@@ -83,9 +83,17 @@ void CommandRelay::writePending() {
   if (last_write_end_ns_ != 0) {
     const std::int64_t gap = write_end - last_write_end_ns_;
     keepLongest(longest_gap_ns_, gap);
-    if (slow_gap_threshold_ns_ > 0 && gap > slow_gap_threshold_ns_) slow_gaps_.fetch_add(1, std::memory_order_relaxed);
+    if (slow_gap_threshold_ns_ > 0 && gap > slow_gap_threshold_ns_) {
+      slow_gap_ns_.store(gap, std::memory_order_relaxed);
+      slow_loop_interval_ns_.store(command.handover_monotonic_ns - last_handover_ns_, std::memory_order_relaxed);
+      slow_handover_ns_.store(write_start - command.handover_monotonic_ns, std::memory_order_relaxed);
+      slow_write_ns_.store(write_end - write_start, std::memory_order_relaxed);
+      slow_previous_delay_ns_.store(last_write_end_ns_ - last_handover_ns_, std::memory_order_relaxed);
+      slow_gaps_.fetch_add(1, std::memory_order_relaxed);
+    }
   }
   last_write_end_ns_ = write_end;
+  last_handover_ns_ = command.handover_monotonic_ns;
 }
 
 CommandWriteTiming CommandRelay::writeTiming() const {
@@ -94,6 +102,14 @@ CommandWriteTiming CommandRelay::writeTiming() const {
   timing.longest_gap_s = static_cast<double>(longest_gap_ns_.load(std::memory_order_relaxed)) * 1e-9;
   timing.longest_write_s = static_cast<double>(longest_write_ns_.load(std::memory_order_relaxed)) * 1e-9;
   timing.longest_handover_s = static_cast<double>(longest_handover_ns_.load(std::memory_order_relaxed)) * 1e-9;
+  const auto seconds = [](const std::atomic<std::int64_t>& ns) {
+    return static_cast<double>(ns.load(std::memory_order_relaxed)) * 1e-9;
+  };
+  timing.last_slow_gap_s = seconds(slow_gap_ns_);
+  timing.last_slow_loop_interval_s = seconds(slow_loop_interval_ns_);
+  timing.last_slow_handover_s = seconds(slow_handover_ns_);
+  timing.last_slow_write_s = seconds(slow_write_ns_);
+  timing.last_slow_previous_delay_s = seconds(slow_previous_delay_ns_);
   return timing;
 }
 

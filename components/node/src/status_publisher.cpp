@@ -205,8 +205,12 @@ void StatusPublisher::reportWriteTiming(bool last_account) {
   if (!last_account && slow_write_gaps_logged_ != 0 && now - slow_write_log_ns_ < kNanosPerSecond) return;
   spdlog::warn(
       "command writes (cdik-cmd-write): {} write-to-write gap(s) over the offered deadline so far; longest gap "
-      "{:.2f} ms, longest write() {:.2f} ms, longest hand-over from the loop {:.2f} ms",
-      timing.slow_gaps, timing.longest_gap_s * 1e3, timing.longest_write_s * 1e3, timing.longest_handover_s * 1e3);
+      "{:.2f} ms, longest write() {:.2f} ms, longest hand-over from the loop {:.2f} ms; the last: gap {:.2f} ms = "
+      "loop interval {:.2f} ms + this delay {:.2f} ms (hand-over {:.2f} + write() {:.2f}) - previous delay {:.2f} ms",
+      timing.slow_gaps, timing.longest_gap_s * 1e3, timing.longest_write_s * 1e3, timing.longest_handover_s * 1e3,
+      timing.last_slow_gap_s * 1e3, timing.last_slow_loop_interval_s * 1e3,
+      (timing.last_slow_handover_s + timing.last_slow_write_s) * 1e3, timing.last_slow_handover_s * 1e3,
+      timing.last_slow_write_s * 1e3, timing.last_slow_previous_delay_s * 1e3);
   slow_write_gaps_logged_ = timing.slow_gaps;
   slow_write_log_ns_ = now;
 }

@@ -28,8 +28,8 @@ foreach(entry IN LISTS cases)
   string(REPLACE "|" ";" fields "${entry}")
   list(GET fields 0 name)
   list(GET fields 1 selector)
-  # Label ros2_scenario: not in deploy/test.sh's run while `ros2 param` from a fresh process sometimes cannot find
-  # /cdik ("Node not found", open in issue 11); run them with `ctest -L ros2_scenario` (tests/ros2/scenario/README.md).
+  # Label ros2_scenario: in deploy/test.sh's ROS 2 run, and alone with `ctest -L ros2_scenario`
+  # (tests/ros2/scenario/README.md).
   add_test(NAME cdik_ros2.scenario.${name}
     COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/../run_ros2_pytest.sh" "${CDIK_VENV}" "${test_file}::${selector}")
   set_tests_properties(cdik_ros2.scenario.${name} PROPERTIES

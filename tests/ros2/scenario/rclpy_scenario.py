@@ -71,12 +71,17 @@ def cdik_msgs_overlay(build):
 
 def node_configuration(directory, domain, scene):
     """cdik_node's defaults but for the scene (the box only as a map), the domain, the per-cycle timing log (the
-    node's own account of every command it stamped) and, where allowed, a SCHED_FIFO loop. JSON is YAML."""
+    node's own account of every command it stamped) and, where allowed, a SCHED_FIFO loop pinned to the last CPU
+    (its command relay with it), as README "Latency" deploys it. Why pinned: unpinned, the relay was woken on the
+    other, idle CPU, and this VM delivered that wake-up up to 7.5 ms late (perf: no event at all on that vCPU for
+    6.6 ms, then the relay's wake-up; the loop on time, the write() 0.1-0.3 ms): a late command of the host's
+    that the node counts as its own. Pinned, the loop hands over on its own CPU and the relay writes as soon as
+    the loop sleeps. JSON is YAML."""
     config = {"scene": str(scene), "dds": {"domain_id": domain},
               "logging": {"level": "info", "timing_csv": str(directory / "timing.csv")}}
     if interop.REALTIME:
         config["loop"] = {"sched_fifo": True, "sched_priority": interop.NODE_LOOP_PRIORITY,
-                          "dds_priority": interop.NODE_DDS_PRIORITY}
+                          "dds_priority": interop.NODE_DDS_PRIORITY, "cpu": (os.cpu_count() or 1) - 1}
     path = directory / "cdik.yaml"
     path.write_text(json.dumps(config, indent=1) + "\n")
     return path

@@ -25,6 +25,14 @@ struct CommandWriteTiming {
   double longest_gap_s = 0.0;       ///< the longest write-to-write interval, s
   double longest_write_s = 0.0;     ///< the longest DDS write() call, s
   double longest_handover_s = 0.0;  ///< the longest time from the loop's hand-over to the write's start, s
+  /// The most recent slow gap taken apart (0 until one): gap = the loop's interval between the two hand-overs
+  /// + this command's delay (hand-over to write start, then the write() call) - the previous command's delay.
+  /// A loop on time with a delay grown by more than the allowance is the relay's or its write()'s doing.
+  double last_slow_gap_s = 0.0;
+  double last_slow_loop_interval_s = 0.0;  ///< between the two commands' hand-overs by the loop, s
+  double last_slow_handover_s = 0.0;       ///< this command: hand-over to write start, s
+  double last_slow_write_s = 0.0;          ///< this command: the write() call, s
+  double last_slow_previous_delay_s = 0.0; ///< the previous command: hand-over to the end of its write(), s
 };
 
 class CommandRelay final : public CommandSink {
@@ -73,10 +81,14 @@ class CommandRelay final : public CommandSink {
   // Write timing: written by the relay thread only (relaxed: figures for logs), read by any.
   std::int64_t slow_gap_threshold_ns_ = 0;
   std::int64_t last_write_end_ns_ = 0;  // relay thread only
+  std::int64_t last_handover_ns_ = 0;   // relay thread only: the previous written command's hand-over
   std::atomic<std::uint64_t> slow_gaps_{0};
   std::atomic<std::int64_t> longest_gap_ns_{0};
   std::atomic<std::int64_t> longest_write_ns_{0};
   std::atomic<std::int64_t> longest_handover_ns_{0};
+  // The last slow gap's parts (each field atomic; a reader may see two gaps' fields mixed: figures for logs).
+  std::atomic<std::int64_t> slow_gap_ns_{0}, slow_loop_interval_ns_{0}, slow_handover_ns_{0}, slow_write_ns_{0},
+      slow_previous_delay_ns_{0};
   std::thread thread_;
 };
 
