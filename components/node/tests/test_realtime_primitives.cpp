@@ -247,8 +247,9 @@ TEST(CommandRelay, ASlowWriteIsCountedAsAGapOverTheThreshold) {
   EXPECT_GE(timing.longest_handover_s, 0.0);
   // The last slow gap taken apart: its parts add up to it (the scenario tests read them from the node's log).
   EXPECT_GT(timing.last_slow_gap_s, 0.015);
-  EXPECT_NEAR(timing.last_slow_gap_s, timing.last_slow_loop_interval_s + timing.last_slow_handover_s +
-                                          timing.last_slow_write_s - timing.last_slow_previous_delay_s,
+  EXPECT_NEAR(timing.last_slow_gap_s,
+              timing.last_slow_loop_interval_s + timing.last_slow_handover_s + timing.last_slow_write_s -
+                  timing.last_slow_previous_delay_s,
               1e-6);
   EXPECT_GE(timing.last_slow_handover_s, 0.0);
   EXPECT_GE(timing.last_slow_previous_delay_s, 0.0);

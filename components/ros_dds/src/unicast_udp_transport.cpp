@@ -65,15 +65,21 @@ bool UnicastUdpv4Transport::OpenInputChannel(const Locator& locator, rtps::Trans
                                              uint32_t max_message_size) {
   return udp_->OpenInputChannel(locator, receiver, max_message_size);
 }
-bool UnicastUdpv4Transport::CloseInputChannel(const Locator& locator) { return udp_->CloseInputChannel(locator); }
+bool UnicastUdpv4Transport::CloseInputChannel(const Locator& locator) {
+  return udp_->CloseInputChannel(locator);
+}
 bool UnicastUdpv4Transport::DoInputLocatorsMatch(const Locator& left, const Locator& right) const {
   return udp_->DoInputLocatorsMatch(left, right);
 }
 rtps::LocatorList UnicastUdpv4Transport::NormalizeLocator(const Locator& locator) {
   return udp_->NormalizeLocator(locator);
 }
-bool UnicastUdpv4Transport::is_local_locator(const Locator& locator) const { return udp_->is_local_locator(locator); }
-rtps::TransportDescriptorInterface* UnicastUdpv4Transport::get_configuration() { return udp_->get_configuration(); }
+bool UnicastUdpv4Transport::is_local_locator(const Locator& locator) const {
+  return udp_->is_local_locator(locator);
+}
+rtps::TransportDescriptorInterface* UnicastUdpv4Transport::get_configuration() {
+  return udp_->get_configuration();
+}
 void UnicastUdpv4Transport::AddDefaultOutputLocator(rtps::LocatorList& default_list) {
   udp_->AddDefaultOutputLocator(default_list);
 }
@@ -103,9 +109,15 @@ bool UnicastUdpv4Transport::configureInitialPeerLocator(Locator& locator,
 bool UnicastUdpv4Transport::fillUnicastLocator(Locator& locator, uint32_t well_known_port) const {
   return udp_->fillUnicastLocator(locator, well_known_port);
 }
-uint32_t UnicastUdpv4Transport::max_recv_buffer_size() const { return udp_->max_recv_buffer_size(); }
-void UnicastUdpv4Transport::shutdown() { udp_->shutdown(); }
-void UnicastUdpv4Transport::update_network_interfaces() { udp_->update_network_interfaces(); }
+uint32_t UnicastUdpv4Transport::max_recv_buffer_size() const {
+  return udp_->max_recv_buffer_size();
+}
+void UnicastUdpv4Transport::shutdown() {
+  udp_->shutdown();
+}
+void UnicastUdpv4Transport::update_network_interfaces() {
+  udp_->update_network_interfaces();
+}
 
 UnicastUdpv4TransportDescriptor::UnicastUdpv4TransportDescriptor(const rtps::UDPv4TransportDescriptor& settings)
     : rtps::UDPv4TransportDescriptor(settings) {}

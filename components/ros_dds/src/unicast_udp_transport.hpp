@@ -3,9 +3,9 @@
 // two endpoints share: Debian 12's Fast DDS 2.9.1 aborts otherwise (the reason is at UnicastUdpv4Transport).
 // Private to cdik_ros_dds; participant.cpp puts it in place of every plain UDPv4 transport of a profile.
 
-#include <fastdds/rtps/common/LocatorSelector.hpp>
 #include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/common/LocatorSelector.hpp>
 
 #include <memory>
 

@@ -2,12 +2,12 @@
 // that aborted cdik_node beside ROS 2 Jazzy's rmw_cyclonedds_cpp: two remote readers sharing a multicast locator.
 // Fast DDS opens output channels only for what the selection returns, and a reliable writer's per-reader messages
 // go to each reader's unicast locators: those must be selected.
-#include <fastdds/rtps/common/LocatorSelector.hpp>
-#include <fastdds/rtps/common/LocatorSelectorEntry.hpp>
 #include <fastdds/rtps/transport/TransportInterface.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <gtest/gtest.h>
+#include <fastdds/rtps/common/LocatorSelector.hpp>
+#include <fastdds/rtps/common/LocatorSelectorEntry.hpp>
 
 #include <memory>
 #include <set>
@@ -17,12 +17,12 @@
 
 namespace {
 
+using eprosima::fastrtps::ResourceLimitedContainerConfig;
 using eprosima::fastrtps::rtps::GUID_t;
 using eprosima::fastrtps::rtps::IPLocator;
 using eprosima::fastrtps::rtps::Locator_t;
 using eprosima::fastrtps::rtps::LocatorSelector;
 using eprosima::fastrtps::rtps::LocatorSelectorEntry;
-using eprosima::fastrtps::ResourceLimitedContainerConfig;
 namespace rtps = eprosima::fastdds::rtps;
 
 Locator_t udp(int a, int b, int c, int d, uint32_t port) {
@@ -34,7 +34,9 @@ Locator_t udp(int a, int b, int c, int d, uint32_t port) {
   return locator;
 }
 
-std::string text(const Locator_t& locator) { return IPLocator::ip_to_string(locator) + ":" + std::to_string(locator.port); }
+std::string text(const Locator_t& locator) {
+  return IPLocator::ip_to_string(locator) + ":" + std::to_string(locator.port);
+}
 
 /// Remote readers: of participants 2 and 3 (unicast + the SPDP multicast group, as Cyclone's readers announce),
 /// one multicast-only reader, and a second reader of participant 2 (its unicast locator is participant 2's).

@@ -29,10 +29,10 @@ struct CommandWriteTiming {
   /// + this command's delay (hand-over to write start, then the write() call) - the previous command's delay.
   /// A loop on time with a delay grown by more than the allowance is the relay's or its write()'s doing.
   double last_slow_gap_s = 0.0;
-  double last_slow_loop_interval_s = 0.0;  ///< between the two commands' hand-overs by the loop, s
-  double last_slow_handover_s = 0.0;       ///< this command: hand-over to write start, s
-  double last_slow_write_s = 0.0;          ///< this command: the write() call, s
-  double last_slow_previous_delay_s = 0.0; ///< the previous command: hand-over to the end of its write(), s
+  double last_slow_loop_interval_s = 0.0;   ///< between the two commands' hand-overs by the loop, s
+  double last_slow_handover_s = 0.0;        ///< this command: hand-over to write start, s
+  double last_slow_write_s = 0.0;           ///< this command: the write() call, s
+  double last_slow_previous_delay_s = 0.0;  ///< the previous command: hand-over to the end of its write(), s
 };
 
 class CommandRelay final : public CommandSink {
