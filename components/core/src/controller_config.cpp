@@ -119,6 +119,37 @@ void ControllerConfig::validate() const {
     const std::string problem = checkParameterValue(spec, parameterValue(*this, spec));
     if (!problem.empty()) throw std::invalid_argument(problem);
   }
+  const std::string problem = combinationProblem(*this);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+}
+
+std::string combinationProblem(const ControllerConfig& config) {
+  const double dt = config.loopPeriod();
+  std::ostringstream message;
+  // Per cycle the Baumgarte law of eq. (2), with the horizon T as its time constant, takes a clearance violation C
+  // to C (1 - beta dt / T): monotone to 0 for beta dt <= T, overshooting (a contact that flips sign every cycle)
+  // for T < beta dt, diverging for T < beta dt / 2.
+  const double min_horizon = config.baumgarte_beta * dt;
+  if (config.horizon < min_horizon) {
+    message << "horizon = " << config.horizon << " s with baumgarte_beta = " << config.baumgarte_beta
+            << " at loop_rate = " << config.loop_rate
+            << " Hz: the clearance violation per cycle C(k+1) = (1 - beta dt / T) C(k) overshoots for T < beta dt"
+            << " and diverges for T < beta dt / 2; allowed: horizon >= baumgarte_beta / loop_rate = " << min_horizon
+            << " s";
+    return message.str();
+  }
+  // A pair becomes a contact within clearance + detection_margin; the tool (speed-limited by the CLIK
+  // saturation) must not cross that margin between two cycles, or it reaches the clearance unseen.
+  const double tool_travel = config.max_tool_speed * dt;
+  if (config.detection_margin < tool_travel) {
+    message << "detection_margin = " << config.detection_margin << " m with max_tool_speed = " << config.max_tool_speed
+            << " m/s at loop_rate = " << config.loop_rate
+            << " Hz: the tool travels up to max_tool_speed / loop_rate = " << tool_travel
+            << " m in one cycle, across the margin before its contact is collected; allowed: "
+            << "detection_margin >= max_tool_speed / loop_rate = " << tool_travel << " m";
+    return message.str();
+  }
+  return {};
 }
 
 }  // namespace cdik::core

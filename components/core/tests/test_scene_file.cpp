@@ -64,6 +64,40 @@ TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
   EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  clearance: .nan\n").find("finite"), std::string::npos);
 }
 
+TEST(SceneFile, UnstableOrUnsafeCombinationsAreRefusedWithTheRule) {
+  // Each field within its own range, the combination not: the Baumgarte law overshoots (T < beta dt = 8 ms) ...
+  const std::string overshoot = errorOf(std::string(kMinimal) + "parameters:\n  horizon: 0.006\n");
+  EXPECT_NE(overshoot.find("horizon = 0.006 s with baumgarte_beta = 1 at loop_rate = 125 Hz"), std::string::npos)
+      << overshoot;
+  EXPECT_NE(overshoot.find("horizon >= baumgarte_beta / loop_rate = 0.008 s"), std::string::npos) << overshoot;
+  // ... or the tool crosses the detection margin in one cycle (0.5 m/s * 8 ms = 4 mm).
+  const std::string unseen = errorOf(std::string(kMinimal) + "parameters:\n  detection_margin: 0.003\n");
+  EXPECT_NE(unseen.find("detection_margin = 0.003 m with max_tool_speed = 0.5 m/s"), std::string::npos) << unseen;
+  EXPECT_NE(unseen.find("detection_margin >= max_tool_speed / loop_rate = 0.004 m"), std::string::npos) << unseen;
+  // At the limits both are allowed.
+  EXPECT_NO_THROW(parseSceneYaml(std::string(kMinimal) + "parameters:\n  horizon: 0.008\n  detection_margin: 0.004\n",
+                                 "test.yaml", ""));
+}
+
+TEST(ControllerConfigRules, BoundariesOfTheCombinationRules) {
+  ControllerConfig config;
+  EXPECT_EQ(combinationProblem(config), "");
+  config.baumgarte_beta = 2.0;
+  config.horizon = 2.0 / 125.0;
+  EXPECT_EQ(combinationProblem(config), "");  // beta dt / T = 1: the violation is removed in one cycle
+  config.horizon *= 0.99;
+  EXPECT_NE(combinationProblem(config).find("overshoots"), std::string::npos);
+  EXPECT_THROW(config.validate(), std::invalid_argument);
+  config = ControllerConfig{};
+  config.loop_rate = 500.0;  // a faster loop allows a smaller margin for the same tool speed
+  config.detection_margin = 0.001;
+  EXPECT_EQ(combinationProblem(config), "");
+  config.max_tool_speed = 0.6;
+  EXPECT_NE(combinationProblem(config).find("detection_margin >= max_tool_speed / loop_rate = 0.0012 m"),
+            std::string::npos)
+      << combinationProblem(config);
+}
+
 TEST(SceneFile, StructuralErrorsArePrecise) {
   EXPECT_NE(errorOf("robots: []\n").find("robots: expected a non-empty list"), std::string::npos);
   EXPECT_NE(

@@ -232,6 +232,11 @@ def test_every_rejection_keeps_the_old_value_and_reaches_the_status(run):
         (["set", "hold_timeout", "0.005"], "hold_timeout", "set_parameters", "shorter than the loop period"),
         (["set-atomic", "clearance", "0.02", "horizon", "5.0"], "horizon", "set_parameters_atomically",
          "out of the allowed range"),
+        # Combinations (issue 12, point 5): each field within its range, the pair unstable or unsafe.
+        (["set", "horizon", "0.006"], "horizon", "set_parameters",
+         "overshoots for T < beta dt and diverges for T < beta dt / 2; allowed: horizon >= baumgarte_beta / loop_rate"),
+        (["set", "max_tool_speed", "2.0"], "max_tool_speed", "set_parameters",
+         "allowed: detection_margin >= max_tool_speed / loop_rate = 0.016 m"),
     ]
     for arguments, name, source, fragment in cases:
         begin = len(status.poll())

@@ -56,6 +56,22 @@ TEST(ControllerParameters, ApplyIsAllOrNothing) {
   EXPECT_FALSE(applyToControllerConfig(config, {{"robots", std::string("x")}}).successful);
 }
 
+TEST(ControllerParameters, UnstableCombinationsAreRefusedWithTheRuleAndNothingChanges) {
+  // What `ros2 param set /cdik horizon 0.006` reaches (the node applies requests through this function).
+  core::ControllerConfig config;
+  const SetOutcome overshoot = applyToControllerConfig(config, {{"horizon", 0.006}});
+  EXPECT_FALSE(overshoot.successful);
+  EXPECT_NE(overshoot.reason.find("overshoots for T < beta dt"), std::string::npos) << overshoot.reason;
+  EXPECT_DOUBLE_EQ(config.horizon, core::ControllerConfig{}.horizon);
+  const SetOutcome unseen = applyToControllerConfig(config, {{"max_tool_speed", 2.0}});
+  EXPECT_FALSE(unseen.successful);
+  EXPECT_NE(unseen.reason.find("detection_margin >= max_tool_speed / loop_rate = 0.016 m"), std::string::npos)
+      << unseen.reason;
+  // Together with a wider margin the same speed is fine (an atomic set of both).
+  EXPECT_TRUE(applyToControllerConfig(config, {{"max_tool_speed", 2.0}, {"detection_margin", 0.02}}).successful);
+  EXPECT_DOUBLE_EQ(config.max_tool_speed, 2.0);
+}
+
 TEST(ControllerParameters, ValuesOfAConfigUseTheDeclaredTypes) {
   core::ControllerConfig config;
   config.clearance = 0.04;

@@ -32,12 +32,18 @@ struct ControllerConfig {
   double hold_timeout = 0.012;          ///< no operator pose for this long -> hold, in s.
   double obstacle_timeout = 1.0;        ///< an obstacle map older than this is stale, in s (0: never).
 
-  /// Throws std::invalid_argument naming the field, its value and the allowed range.
+  /// Throws std::invalid_argument naming the field, its value and the allowed range, or (combinationProblem())
+  /// the fields of an unstable or unsafe combination, their values and the rule.
   void validate() const;
 
   /// The loop period 1 / loop_rate, in s.
   double loopPeriod() const { return 1.0 / loop_rate; }
 };
+
+/// Empty when the fields (each within its own range) make a stable, safe combination; otherwise the rule broken,
+/// with the fields and values: horizon >= baumgarte_beta / loop_rate (the Baumgarte law neither overshoots nor
+/// diverges), detection_margin >= max_tool_speed / loop_rate (the tool cannot cross the margin in one cycle).
+std::string combinationProblem(const ControllerConfig& config);
 
 /// One declared tunable: the single source of names, units, ranges, defaults and documentation.
 struct ParameterSpec {
