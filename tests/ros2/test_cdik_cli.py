@@ -472,6 +472,23 @@ def _listing_with_node_topics(env, node, timeout=20.0):
             return listing
 
 
+def _peer_lists_and_receives(env, node, monitor, listing, label):
+    """What a Jazzy peer beside the node must see: the node's topics in its first `ros2 topic list`, commands at
+    ~125 Hz with the UR joint names in its monitor node, and, after one more short-lived participant (`ros2 topic
+    list` again), the node still running. Returns the monitor's rate (Hz)."""
+    assert {"/cdik/status", "/arm/target_pose"} <= set(listing.stdout.split()), \
+        f"`ros2 topic list` ({label}):\n{listing.stdout}\n{listing.stderr}\n{node_state(node)}"
+    wait_record(monitor, "commands", lambda r: r["count"] > 0, 15,
+                f"the {label} node receives commands ({node_state(node)})")
+    rate, _, last = command_rate(monitor, 3.0)
+    assert RATE_RANGE[0] <= rate <= RATE_RANGE[1], f"{label} node got {rate:.1f} Hz ({node_state(node)})"
+    assert last["names"] == UR_JOINTS, last
+    again = _listing_with_node_topics(env, node)
+    assert "/cdik/status" in again.stdout.split(), f"{again.stdout}\n{again.stderr}\n{node_state(node)}"
+    assert node.child.poll() is None, node_state(node)
+    return rate
+
+
 def test_jazzy_fastrtps_beside_the_node(tmp_path):
     ros2.require_ros2("jazzy")
     ros2.require_cdik("cdik_node")
@@ -487,17 +504,7 @@ def test_jazzy_fastrtps_beside_the_node(tmp_path):
             # The Jazzy side really is on shared memory (Fast DDS 2.14's segments and port files are there).
             segments = sorted(p.name for p in Path("/dev/shm").iterdir() if p.name.startswith("fastrtps_"))
             assert any(re.fullmatch(r"fastrtps_port\d+", s) for s in segments), f"no SHM port segment: {segments}"
-            assert {"/cdik/status", "/arm/target_pose"} <= set(listing.stdout.split()), \
-                f"`ros2 topic list` (Jazzy, fastrtps):\n{listing.stdout}\n{listing.stderr}\n{node_state(node)}"
-            wait_record(monitor, "commands", lambda r: r["count"] > 0, 15,
-                        f"the Jazzy rmw_fastrtps node receives commands ({node_state(node)})")
-            rate, _, last = command_rate(monitor, 3.0)
-            assert RATE_RANGE[0] <= rate <= RATE_RANGE[1], f"Jazzy node got {rate:.1f} Hz ({node_state(node)})"
-            assert last["names"] == UR_JOINTS, last
-            # One more short-lived Jazzy participant after the node has met the first: still no harm.
-            again = _listing_with_node_topics(env, node)
-            assert "/cdik/status" in again.stdout.split(), f"{again.stdout}\n{again.stderr}\n{node_state(node)}"
-            assert node.child.poll() is None, node_state(node)
+            rate = _peer_lists_and_receives(env, node, monitor, listing, "Jazzy, fastrtps")
             print(f"\nJazzy rmw_fastrtps_cpp (SHM segments {segments}) beside cdik_node: {rate:.1f} Hz received; "
                   f"ros2 topic list:\n{listing.stdout}")
         output = node.output()
@@ -528,17 +535,7 @@ def test_jazzy_cyclonedds_on_another_host(tmp_path):
                 monitor = env.python(NODES / "cdik_monitor.py", [], name="jazzy_cyclone_monitor")
                 ros2.wait_for_output(monitor, "monitor up: rmw rmw_cyclonedds_cpp", 20)
                 listing = _listing_with_node_topics(env, node)
-                assert {"/cdik/status", "/arm/target_pose"} <= set(listing.stdout.split()), \
-                    f"`ros2 topic list` (Jazzy, cyclonedds, other host):\n{listing.stdout}\n{listing.stderr}\n" \
-                    f"{node_state(node)}"
-                wait_record(monitor, "commands", lambda r: r["count"] > 0, 15,
-                            f"the Jazzy rmw_cyclonedds node on the other host receives commands ({node_state(node)})")
-                rate, _, last = command_rate(monitor, 3.0)
-                assert RATE_RANGE[0] <= rate <= RATE_RANGE[1], f"got {rate:.1f} Hz ({node_state(node)})"
-                assert last["names"] == UR_JOINTS, last
-                again = _listing_with_node_topics(env, node)
-                assert "/cdik/status" in again.stdout.split(), f"{again.stdout}\n{again.stderr}\n{node_state(node)}"
-                assert node.child.poll() is None, node_state(node)
+                rate = _peer_lists_and_receives(env, node, monitor, listing, "Jazzy, cyclonedds, other host")
             received, sent = (now - then for now, then in zip(hosts.link_bytes(), before))
             # 3 s of 125 Hz commands at least crossed the link (the node sends them nowhere else).
             assert sent > 100_000, f"only {sent} B left the node's host"
