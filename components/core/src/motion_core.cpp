@@ -581,9 +581,13 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
 }
 
 StepStatus worse(StepStatus a, StepStatus b) {
-  // Order of severity: invalid input > penetration > overflow > not converged > ok.
+  // Order of severity: a refused command > invalid input > penetration > overflow > not converged > ok.
   auto rank = [](StepStatus s) {
     switch (s) {
+      case StepStatus::kCommandNotFinite:
+        return 6;
+      case StepStatus::kCommandOutsideLimits:
+        return 5;
       case StepStatus::kInvalidInput:
         return 4;
       case StepStatus::kPenetration:
@@ -614,6 +618,10 @@ const char* toString(StepStatus status) {
       return "contact overflow";
     case StepStatus::kSolverNotConverged:
       return "solver not converged";
+    case StepStatus::kCommandNotFinite:
+      return "command not finite: decelerating from the last good command";
+    case StepStatus::kCommandOutsideLimits:
+      return "command outside the joint limits: decelerating from the last good command";
   }
   return "unknown";
 }
@@ -650,6 +658,8 @@ Workspace::Workspace(const SceneModel& model)
   eta.setZero(kMaxContacts);
   lambda.setZero(kMaxContacts);
   mu.setZero(kMaxContacts);
+  last_good_q_command.setZero(model.total_dof);
+  last_good_qd_command.setZero(model.total_dof);
 }
 
 bool attachShape(const SceneModel& model, Workspace& workspace, const std::string& chain_name, int slot, int link,
@@ -713,13 +723,22 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   SceneVector q = input.q;
   SceneVector qd = input.qd;
   if (q.size() != N || qd.size() != N || !allFinite(q) || !allFinite(qd)) {
-    // No trustworthy state: command what we were given where finite, at rest. The caller must fix its input.
-    output.q_command = q.size() == N ? q : SceneVector::Zero(N);
-    for (int i = 0; i < N; ++i) {
-      if (!std::isfinite(output.q_command[i])) output.q_command[i] = 0.0;
+    if (ws.has_good_command) {
+      // No trustworthy state: decelerate from the last command, which the robot is following.
+      decelerationCommand(model, config, dt, ws.last_good_q_command, ws.last_good_qd_command, output.q_command,
+                          output.qd_command, output.qdd_command);
+      ws.last_good_q_command = output.q_command;
+      ws.last_good_qd_command = output.qd_command;
+    } else {
+      // Nothing commanded yet and no trustworthy state: what we were given where finite, at rest. The node never
+      // steps without a finite start state; a joint unknown here has nothing better to command than 0.
+      output.q_command = q.size() == N ? q : SceneVector::Zero(N);
+      for (int i = 0; i < N; ++i) {
+        if (!std::isfinite(output.q_command[i])) output.q_command[i] = 0.0;
+      }
+      output.qd_command.setZero(N);
+      output.qdd_command.setZero(N);
     }
-    output.qd_command.setZero(N);
-    output.qdd_command.setZero(N);
     output.q_clik = output.q_command;
     output.q_predicted = output.q_command;
     output.status = StepStatus::kInvalidInput;
@@ -774,6 +793,21 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
     output.safety_pgs = safety;
     if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);
   }
+  // 4. The command gate: a command that is not finite or breaks a limit is never returned.
+  const CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
+  if (problem != CommandProblem::kNone) {
+    status = worse(status, problem == CommandProblem::kNotFinite ? StepStatus::kCommandNotFinite
+                                                                 : StepStatus::kCommandOutsideLimits);
+    // From the last command the robot was sent, or (none yet) from the state, which is finite here.
+    decelerationCommand(model, config, dt, ws.has_good_command ? ws.last_good_q_command : q,
+                        ws.has_good_command ? ws.last_good_qd_command : qd, output.q_command, output.qd_command,
+                        output.qdd_command);
+    if (!output.q_predicted.allFinite()) output.q_predicted = output.q_command;
+    if (!output.q_clik.allFinite()) output.q_clik = output.q_command;
+  }
+  ws.last_good_q_command = output.q_command;
+  ws.last_good_qd_command = output.qd_command;
+  ws.has_good_command = true;
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     ChainKinematics& kinematics = ws.kinematics[c];
     forwardKinematics(model.chains[c], output.q_command.data() + model.chains[c].dof_offset, kinematics);

@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cdik/core/command_gate.hpp"
 #include "cdik/core/controller_config.hpp"
 #include "cdik/core/kinematics.hpp"
 #include "cdik/core/limits.hpp"
@@ -38,6 +39,9 @@ enum class StepStatus : std::uint8_t {
   kPenetration,         ///< some pair overlapped; it is being pushed out (signed distance)
   kContactOverflow,     ///< more than kMaxContacts contacts: the closest were kept
   kSolverNotConverged,  ///< PGS hit its iteration cap; its best iterate was used
+  /// The command gate (command_gate.hpp) refused the computed command; the robot decelerates from the last good one.
+  kCommandNotFinite,      ///< ... because it was not finite
+  kCommandOutsideLimits,  ///< ... because it broke a joint position or velocity limit
 };
 
 const char* toString(StepStatus status);
@@ -148,6 +152,10 @@ class Workspace {
   fcl::DistanceResultd result;
   fcl::CollisionRequestd collision_request;  ///< penetration depth of overlapping pairs only
   fcl::CollisionResultd collision_result;
+  /// The last command step() returned (the gate's fallback decelerates from it); valid once has_good_command.
+  SceneVector last_good_q_command;
+  SceneVector last_good_qd_command;
+  bool has_good_command = false;
 };
 
 /// One cycle. Never throws. `output` is fully written on return.

@@ -1,0 +1,35 @@
+#pragma once
+// The last check of step() (issue 12, point 3): the command it returns is finite and within the joint position
+// and velocity limits (with the scalings). A command that fails is not sent: the robot decelerates from the last
+// command that passed, at the acceleration limits, never jumping and never to an invented position.
+// Joint positions in rad (m for prismatic joints), velocities in rad/s, accelerations in rad/s^2.
+
+#include <cstdint>
+
+#include "cdik/core/controller_config.hpp"
+#include "cdik/core/limits.hpp"
+#include "cdik/core/scene_model.hpp"
+
+namespace cdik::core {
+
+enum class CommandProblem : std::uint8_t {
+  kNone = 0,
+  kNotFinite,      ///< a position, velocity or acceleration of the command is NaN or infinite
+  kOutsideLimits,  ///< a position outside [position_min, position_max] or |velocity| over velocity_max * scaling
+};
+
+const char* toString(CommandProblem problem);
+
+/// What is wrong with the command, kNone when nothing. Tolerances: 1e-9 rad on positions, 1e-9 relative on
+/// velocities (the limiting itself rounds).
+CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& config, const SceneVector& q_command,
+                              const SceneVector& qd_command, const SceneVector& qdd_command) noexcept;
+
+/// The command one cycle (dt, s) on from the last good one (q_last, qd_last): every joint's speed reduced toward
+/// rest by at most acceleration_max * acceleration_scaling * dt, q_command = q_last + dt qd_command within the
+/// position limits (velocity 0 where a limit is reached), qdd_command the acceleration that takes.
+void decelerationCommand(const SceneModel& model, const ControllerConfig& config, double dt, const SceneVector& q_last,
+                         const SceneVector& qd_last, SceneVector& q_command, SceneVector& qd_command,
+                         SceneVector& qdd_command) noexcept;
+
+}  // namespace cdik::core
