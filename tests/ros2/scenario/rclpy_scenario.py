@@ -235,6 +235,13 @@ class Cycle:
     lateness_us: float
     cpu_us: float
     stamp_ns: int
+    cycle_us: float = 0.0  # wall time of the cycle, wake-up to command handed over
+
+    @property
+    def held_off_us(self):
+        """How long the loop was late or off its CPU in this cycle: its wake-up lateness, plus the cycle's wall
+        time beyond its CPU time (runnable or preempted: the loop takes no lock and does no I/O)."""
+        return self.lateness_us + max(0.0, self.cycle_us - self.cpu_us)
 
 
 def _seconds_to_ns(text):
@@ -246,7 +253,8 @@ def read_timing(path):
     """The node's cycles, in the order of their stamps."""
     with open(path, newline="") as handle:
         return sorted((Cycle(int(r["cycle"]), float(r["wake_s"]), float(r["lateness_us"]), float(r["cpu_us"]),
-                       _seconds_to_ns(r["stamp_s"])) for r in csv.DictReader(handle)), key=lambda c: c.stamp_ns)
+                             _seconds_to_ns(r["stamp_s"]), float(r["cycle_us"])) for r in csv.DictReader(handle)),
+                      key=lambda c: c.stamp_ns)
 
 
 def command_figures(received, cycles):
@@ -364,8 +372,10 @@ def check(result, report):
     listened = [r for r in rows if first <= r["monotonic"] <= last]
     writer_misses = listened[-1]["command_deadline_miss_count"] - listened[0]["command_deadline_miss_count"]
     report["command writer's offered-deadline misses while subscribed (Status)"] = writer_misses
-    # Each with the loop's wake-up lateness in the status period before it (the node logs such a late wake-up as
-    # "host stall, not cdik's compute"): a loop woken ~4 ms late leaves the write-to-write gap over 12 ms.
+    # Each with how long the loop was held off in the status period before it: woken late (the node logs such a
+    # wake-up as "host stall, not cdik's compute"), or off its CPU within a cycle (wall time over CPU time; measured
+    # in CI: woken 0.4 ms late, the command handed over 3.2 ms late for ~0.1 ms of compute). Either leaves the
+    # write-to-write gap over 12 ms without any work of cdik's.
     # And whether the subscriber saw a gap over the deadline in that period at all: Fast DDS counts a miss when its
     # deadline timer fires, on its event thread, and a late event thread counts one although the writes went out
     # on time (the receipts show no gap). A miss with a receipt gap and a loop woken on time is cdik's.
@@ -374,7 +384,7 @@ def check(result, report):
     for before, after in zip(listened, listened[1:]):
         if after["command_deadline_miss_count"] > before["command_deadline_miss_count"]:
             start, end = before["monotonic"] - 0.05, after["monotonic"]
-            near = [c.lateness_us for c in cycles if start <= c.wake_monotonic <= end]
+            near = [c.held_off_us for c in cycles if start <= c.wake_monotonic <= end]
             lateness = max(near, default=0.0)
             late_wakes.append(round(lateness))
             seen = any(b - a > DEADLINE_S for a, b in zip(receipts, receipts[1:]) if start <= b and a <= end)
@@ -385,7 +395,7 @@ def check(result, report):
     # deadline): the last such line, or none.
     write_gaps = [line.split("] ", 3)[-1] for line in result["node_log"].splitlines() if "command writes (" in line]
     report["  the command relay's slow write gaps (node log, last)"] = write_gaps[-1] if write_gaps else "none"
-    report["  the loop's worst wake-up lateness before each (us)"] = late_wakes
+    report["  the loop's worst hold-off (wake-up lateness + cycle wall over CPU time) before each (us)"] = late_wakes
     report["  the cause of each"] = causes
     report["  the same, whole run (the last status)"] = rows[-1]["command_deadline_miss_count"]
     expect("cdik" not in causes, f"the command writer missed its offered deadline with the loop on time and the "
