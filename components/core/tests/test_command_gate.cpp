@@ -8,29 +8,17 @@
 #include "cdik/core/motion_core.hpp"
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
+#include "support/test_scenes.hpp"
 
 namespace cdik::core {
 namespace {
 
-struct Fixture {
-  SceneFile scene;
-  SceneModel model;
-};
-
-Fixture load(const std::string& name) {
-  Fixture f{loadSceneFile(name), {}};
-  f.model = buildScene(f.scene.spec);
-  return f;
-}
-
-SceneVector defaultPosture(const SceneModel& model) {
-  SceneVector q(model.total_dof);
-  for (const ChainModel& chain : model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
-  return q;
-}
+using testing::defaultPosture;
+using testing::LoadedScene;
+using testing::loadScene;
 
 TEST(CommandGate, RefusesNonFiniteAndOutOfLimitCommandsAndAcceptsTheLimitsThemselves) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   const ControllerConfig& config = f.scene.config;
   const JointModel& joint = f.model.chains[0].joints[1];
   const int n = f.model.total_dof;
@@ -56,7 +44,7 @@ TEST(CommandGate, RefusesNonFiniteAndOutOfLimitCommandsAndAcceptsTheLimitsThemse
 }
 
 TEST(CommandGate, DecelerationSlowsEveryJointAtItsLimitWithoutAJump) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   ControllerConfig config = f.scene.config;
   config.acceleration_scaling = 0.5;
   const double dt = config.loopPeriod();
@@ -84,7 +72,7 @@ TEST(CommandGate, DecelerationSlowsEveryJointAtItsLimitWithoutAJump) {
 }
 
 TEST(CommandGate, StepWithANonFiniteStateDeceleratesFromTheLastCommandNeverTo0Rad) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   const ControllerConfig& config = f.scene.config;
   Workspace ws(f.model);
   StepInput input;

@@ -10,30 +10,18 @@
 #include "cdik/core/motion_core.hpp"
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
+#include "support/test_scenes.hpp"
 
 namespace cdik::core {
 namespace {
 
-struct Fixture {
-  SceneFile scene;
-  SceneModel model;
-};
-
-Fixture load(const std::string& name) {
-  Fixture f{loadSceneFile(name), {}};
-  f.model = buildScene(f.scene.spec);
-  return f;
-}
-
-SceneVector defaultPosture(const SceneModel& model) {
-  SceneVector q(model.total_dof);
-  for (const ChainModel& chain : model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
-  return q;
-}
+using testing::defaultPosture;
+using testing::LoadedScene;
+using testing::loadScene;
 
 /// Random targets around and inside the box: the controller must keep the clearance whatever is asked.
 TEST(MotionCore, KeepsTheClearanceFromCollisionFreeStatesTowardsRandomTargets) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   ControllerConfig config = f.scene.config;
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -75,7 +63,7 @@ TEST(MotionCore, KeepsTheClearanceFromCollisionFreeStatesTowardsRandomTargets) {
 }
 
 TEST(MotionCore, HoldDeceleratesToRestAndStaysCollisionSafe) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   Workspace ws(f.model);
   StepInput input;
   StepOutput output;
@@ -94,7 +82,7 @@ TEST(MotionCore, HoldDeceleratesToRestAndStaysCollisionSafe) {
 }
 
 TEST(MotionCore, NonFiniteInputIsReportedAndNeverMovesTheRobot) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   Workspace ws(f.model);
   StepInput input;
   StepOutput output;
@@ -118,7 +106,7 @@ TEST(MotionCore, NonFiniteInputIsReportedAndNeverMovesTheRobot) {
 }
 
 TEST(MotionCore, ReachesAFreeTargetAndReportsTimings) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   Workspace ws(f.model);
   StepInput input;
   StepOutput output;
@@ -142,7 +130,7 @@ TEST(MotionCore, ReachesAFreeTargetAndReportsTimings) {
 }
 
 TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   ControllerConfig config = f.scene.config;
   config.clearance = 0.01;
   // Start touching the box face (target on the surface), then the target stays: the CDS pushes to rho_0.
@@ -174,7 +162,7 @@ TEST(MotionCore, PushesAStateInsideTheClearanceOut) {
 }
 
 TEST(MotionCore, RuntimeAttachedShapesAreAvoidedAndCanBeRemoved) {
-  const Fixture f = load("ur10e_box");
+  const LoadedScene f = loadScene("ur10e_box");
   ControllerConfig config = f.scene.config;
   config.clearance = 0.01;
   // The tool presses on the box's front face; then a 10 cm long grasped block is attached ahead of the flange.
@@ -221,7 +209,7 @@ TEST(MotionCore, RuntimeAttachedShapesAreAvoidedAndCanBeRemoved) {
 }
 
 TEST(MotionCore, BimanualChainsAvoidEachOther) {
-  const Fixture f = load("bimanual_ur5");
+  const LoadedScene f = loadScene("bimanual_ur5");
   ASSERT_EQ(f.model.chains.size(), 2u);
   Workspace ws(f.model);
   StepInput input;
@@ -255,7 +243,7 @@ TEST(MotionCore, BimanualChainsAvoidEachOther) {
 /// swapped),
 /// the workspace that remembers distances finds the same contacts and distances as a fresh one.
 TEST(MotionCore, RememberedDistancesNeverHideAContact) {
-  const Fixture f = load("bimanual_ur5");
+  const LoadedScene f = loadScene("bimanual_ur5");
   Workspace ws(f.model);
   StepInput input;
   StepOutput output;
@@ -311,7 +299,7 @@ TEST(MotionCore, RememberedDistancesNeverHideAContact) {
 TEST(MotionCore, RememberedDistancesDoNotChangeTheCommands) {
   // The same run twice, one workspace remembering distances, the other with its memory voided before every
   // cycle: the skip is exact, so the contacts, the iterations and the commands are the same at every cycle.
-  const Fixture f = load("bimanual_ur5");
+  const LoadedScene f = loadScene("bimanual_ur5");
   Workspace remembering(f.model);
   Workspace forgetting(f.model);
   StepInput input;

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the core's tests: scenes built from the embedded descriptions.
+// Helpers shared by the core's tests: scenes built from the embedded descriptions and embedded scene files.
 
 #include <regex>
 #include <string>
@@ -26,6 +26,25 @@ inline SceneModel kinematicScene(const std::string& robot) {
   chain.tool_link = "tool0";
   spec.chains.push_back(chain);
   return buildScene(spec);
+}
+
+/// An embedded scene file (its parameters and spec) and the model built from it.
+struct LoadedScene {
+  SceneFile scene;
+  SceneModel model;
+};
+
+inline LoadedScene loadScene(const std::string& name) {
+  LoadedScene loaded{loadSceneFile(name), {}};
+  loaded.model = buildScene(loaded.scene.spec);
+  return loaded;
+}
+
+/// Every chain at its default posture.
+inline SceneVector defaultPosture(const SceneModel& model) {
+  SceneVector q(model.total_dof);
+  for (const ChainModel& chain : model.chains) q.segment(chain.dof_offset, chain.dof()) = chain.default_posture;
+  return q;
 }
 
 }  // namespace cdik::core::testing
