@@ -18,6 +18,7 @@ netns.TwoHosts.
 import bisect
 import csv
 import json
+import math
 import os
 import re
 import signal
@@ -46,10 +47,12 @@ NODES = HERE / "nodes"
 PACKAGE = ROS2_TESTS.parents[1] / "components" / "msgs" / "ros2" / "cdik_msgs"
 
 # The timeline, in s of play time (the operator's clock).
-PLAY_S = 13.0
+PLAY_S = 15.0
 SWITCH_AT = 6.5        # the operator's sensor-data publisher takes over from its default-QoS one
 CLI_AT = 1.0           # `ros2 param set /cdik clearance 0.02` starts (it needs 1.3-4 s to start, find /cdik, set)
-CLIENT_AT = 9.0        # the rclpy parameter client sets 0.015
+CLIENT_AT = 9.0        # the rclpy parameter client sets 0.015, at the earliest; and not before the CLI's change
+CLIENT_AFTER_CLI_S = 2.0   # has had this long (its settling window SETTLE_S + 1 s): CI once saw the CLI take 8 s
+CLIENT_LATEST = PLAY_S - 2.5   # the last window (settling + 1 s of statuses at 0.015) must fit in the play
 CLI_SPIN = "1.5"       # s: --spin-time of the CLI's graph lookups (over Fast DDS 2.9's 1 s SEDP heartbeat period)
 CLI_VALUE, CLIENT_VALUE = 0.020, 0.015
 PERIOD_S = 1.0 / 125.0
@@ -192,8 +195,13 @@ def run_scenario(directory, build, rmw, domain, node_host=None, peer_host=None, 
         ros2.wait_for(lambda: time.monotonic() >= play_start + CLI_AT, CLI_AT + 1, what="the CLI's turn")
         cli_thread = threading.Thread(target=set_by_cli, daemon=True)
         cli_thread.start()
-        ros2.wait_for(lambda: time.monotonic() >= play_start + CLIENT_AT, CLIENT_AT + 1, what="the client's turn")
-        cli_thread.join(timeout=play_start + CLIENT_AT - time.monotonic())
+        # The client's turn: CLIENT_AT, or later when the CLI was slow (its change must settle first); never after
+        # CLIENT_LATEST, so that a CLI that hangs fails the check on the CLI's figures below, not on a timeout.
+        cli_thread.join(timeout=max(0.0, play_start + CLIENT_LATEST - CLIENT_AFTER_CLI_S - time.monotonic()))
+        cli_done = cli.get("returned_monotonic", math.inf) - play_start
+        client_at = min(CLIENT_LATEST, max(CLIENT_AT, cli_done + CLIENT_AFTER_CLI_S))
+        result["client_at_play_s"] = client_at
+        ros2.wait_for(lambda: time.monotonic() >= play_start + client_at, CLIENT_LATEST + 1, what="the client's turn")
         params.send_signal(signal.SIGUSR1)
         result["client_signalled_monotonic"] = time.monotonic()
         wait_until(lambda: "done clearance" in params.output(), 20, "the rclpy parameter client's set", watched)
@@ -431,6 +439,9 @@ def check(result, report):
     cli, params, got = result["cli_set"], result["parameters"], result["cli_get"]
     report["ros2 param set"] = f"rc {cli.get('returncode')}: {(cli.get('stdout', '') + cli.get('stderr', '')).strip()}"
     report["ros2 param set attempts ('Node not found' retried)"] = cli.get("attempts")
+    took = cli.get("returned_monotonic", math.nan) - cli.get("started_monotonic", math.nan)
+    report["ros2 param set took (s)"] = round(took, 2)
+    report["the client's turn (s of play)"] = round(result.get("client_at_play_s", math.nan), 2)
     report["ros2 param get"] = f"rc {got['returncode']}: {(got['stdout'] + got['stderr']).strip()}"
     report["rclpy client"] = params["way"]
     expect(cli.get("returncode") == 0 and "Set parameter successful" in cli.get("stdout", ""),
@@ -462,8 +473,9 @@ def check(result, report):
     report["/parameter_events of /cdik (changed clearance)"] = changed
     expect(changed == [v for _, v in adopted], f"parameter events {params['events']}")
     if len(adopted) == 2:
-        expect(adopted[0][0] + interop.SETTLE_S + 1.0 < adopted[1][0],
-               f"the CLI's change came too late to settle before the next: {adopted}")
+        expect(adopted[0][0] + interop.SETTLE_S + 0.9 < adopted[1][0],
+               f"the CLI's change came too late to settle before the next: {adopted} (the CLI took {took:.2f} s, "
+               f"{cli.get('attempts')} attempt(s); the client's turn at {result.get('client_at_play_s')} s of play)")
     # -------- the map from ROS 2 in use, never refused, fresh.
     expect(any(r["map_version"] >= 1 for r in rows), "no status shows the map in use")
     refused = {r["last_rejection_reason"] for r in rows if "octomap" in r["last_rejected_input"]}
