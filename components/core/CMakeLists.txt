@@ -1,6 +1,7 @@
 # cdik_core: the algorithm, with no DDS in it: robot and scene model, kinematics, collision,
 # constrained dynamics (Delassus LCP, PGS), optimal controller, and the one step() per cycle.
-file(GLOB cdik_core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+file(GLOB cdik_core_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp"
+  "${CMAKE_CURRENT_SOURCE_DIR}/src/distance/*.cpp")
 add_library(cdik_core SHARED ${cdik_core_sources})
 add_library(cdik::core ALIAS cdik_core)
 set_target_properties(cdik_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cdik_core)
@@ -21,9 +22,21 @@ install(TARGETS cdik_core EXPORT cdikTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(CDIK_BUILD_TESTS)
+  # The distance kernel's reference and its random cases: shared by the tests and the distance benchmark.
+  add_library(cdik_core_distance_cases STATIC tests/support/reference_distance.cpp tests/support/distance_cases.cpp)
+  cdik_strict_warnings(cdik_core_distance_cases)
+  target_include_directories(cdik_core_distance_cases PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+  target_link_libraries(cdik_core_distance_cases PUBLIC cdik_core fcl)
   file(GLOB cdik_core_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")
   if(cdik_core_test_sources)
-    cdik_add_gtest(cdik_core_tests SOURCES ${cdik_core_test_sources} LIBS cdik_core fcl)
+    cdik_add_gtest(cdik_core_tests SOURCES ${cdik_core_test_sources} LIBS cdik_core cdik_core_distance_cases fcl)
+  endif()
+  if(CDIK_BUILD_BENCHMARKS)
+    # The kernel against the reference over millions of pairs (deploy/bench.sh): prints the figures.
+    add_executable(cdik-distance-check bench/distance_check.cpp)
+    cdik_strict_warnings(cdik-distance-check)
+    target_compile_definitions(cdik-distance-check PRIVATE CDIK_SHARED_DIR="${CDIK_SHARED_DIR}")
+    target_link_libraries(cdik-distance-check PRIVATE cdik_core_distance_cases CLI11::CLI11 Threads::Threads)
   endif()
   # Replaces malloc for the whole process: its own executable.
   cdik_add_gtest(cdik_core_alloc_tests SOURCES tests/alloc/test_step_allocations.cpp LIBS cdik_core)

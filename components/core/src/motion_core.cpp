@@ -1,13 +1,14 @@
 #include "cdik/core/motion_core.hpp"
 
 #include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
+#include "cdik/core/distance/pair_distance.hpp"
+#include "cdik/core/distance/support_shape.hpp"
 #include "cdik/core/dynamic_obstacles.hpp"
 
 namespace cdik::core {
@@ -130,18 +131,18 @@ struct PairDistance {
   bool penetrating = false;
 };
 
-/// Exact distance of two placed geometries with FCL. The GJK without signed distance does not allocate;
-/// only an overlapping pair takes the signed-distance path (libccd EPA), which does.
+/// Distance of two placed geometries by the core's kernel (core/distance: never above the true distance by more
+/// than 1e-9 m, allocation-free). Only an overlapping pair asks FCL for a depth and normal.
 PairDistance geometryDistance(Workspace& ws, const fcl::CollisionGeometryd& a, const fcl::Transform3d& X_SA,
                               const fcl::CollisionGeometryd& b, const fcl::Transform3d& X_SB,
-                              const Eigen::Vector3d& center_a, const Eigen::Vector3d& center_b) {
+                              const Eigen::Vector3d& center_a, double radius_a, const Eigen::Vector3d& center_b,
+                              double cutoff) {
   PairDistance out;
-  ws.result.clear();
-  fcl::distance(&a, X_SA, &b, X_SB, ws.request_fast, ws.result);
-  if (ws.result.min_distance > 0.0) {
-    out.distance = ws.result.min_distance;
-    out.p_SoA_S = ws.result.nearest_points[0];
-    out.p_SoB_S = ws.result.nearest_points[1];
+  const distance::PairDistanceResult exact = distance::pairDistance(a, X_SA, center_a, radius_a, b, X_SB, cutoff);
+  if (!exact.overlapping) {
+    out.distance = exact.distance;
+    out.p_SoA_S = exact.p_A_S;
+    out.p_SoB_S = exact.p_B_S;
     out.normal_S = separatingNormal(out.p_SoB_S, out.p_SoA_S, center_a - center_b);
     return out;
   }
@@ -160,8 +161,8 @@ PairDistance geometryDistance(Workspace& ws, const fcl::CollisionGeometryd& a, c
     // Touching within round-off: zero distance along the centre line.
     out.distance = 0.0;
     out.normal_S = separatingNormal(center_b, center_a, Eigen::Vector3d::UnitZ());
-    out.p_SoA_S = ws.result.nearest_points[0];
-    out.p_SoB_S = ws.result.nearest_points[1];
+    out.p_SoA_S = exact.p_A_S;
+    out.p_SoB_S = exact.p_B_S;
   }
   return out;
 }
@@ -180,7 +181,7 @@ struct CollisionScan {
 /// become contacts of the pair too, at their distance along n. Four GJK queries, only for pairs
 /// within clearance + detection margin. Each probe direction has its own warm-start slot (Contact::feature).
 void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transform3d& X_SA, const CollisionBody& b,
-                       const fcl::Transform3d& X_SB, const Contact& primary, CollisionScan& scan) {
+                       const fcl::Transform3d& X_SB, const Contact& primary, double cutoff, CollisionScan& scan) {
   constexpr double kTilt = 0.02;         // rad: large enough to pick a feature's extreme, small enough to stay local
   constexpr double kMinSpacing = 0.004;  // m
   const Eigen::Vector3d& n = primary.normal_S;
@@ -200,13 +201,13 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
       fcl::Transform3d tilt = fcl::Transform3d::Identity();
       tilt.linear() = Eigen::AngleAxisd(sign * kTilt, *axis).toRotationMatrix();
       tilt.translation() = primary.p_SoA_S - tilt.linear() * primary.p_SoA_S;
-      ws.result.clear();
       ++scan.distance_queries;
       ++scan.manifold_queries;
-      fcl::distance(a.geometry.get(), tilt * X_SA, b.geometry.get(), X_SB, ws.request_fast, ws.result);
-      if (!(ws.result.min_distance > 0.0)) continue;
-      candidates[static_cast<std::size_t>(count++)] = {probe,
-                                                       tilt.inverse() * Eigen::Vector3d(ws.result.nearest_points[0])};
+      const fcl::Transform3d X_SA_tilted = tilt * X_SA;
+      const distance::PairDistanceResult probed = distance::pairDistance(
+          *a.geometry, X_SA_tilted, X_SA_tilted * a.p_GoCenter_G, a.bounding_radius, *b.geometry, X_SB, cutoff);
+      if (probed.overlapping || !(probed.distance > 0.0) || !(probed.distance <= cutoff)) continue;
+      candidates[static_cast<std::size_t>(count++)] = {probe, tilt.inverse() * probed.p_A_S};
     }
   }
   // Three points (the nearest one and two probes spanning the most area) support a face without making the
@@ -315,7 +316,7 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     ++scan.distance_queries;
     const PairDistance d =
         geometryDistance(ws, *a.geometry, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], *b.geometry,
-                         X_SB, center_a, center_b);
+                         X_SB, center_a, a.bounding_radius, center_b, cutoff);
     ws.pair_distance_reference[p] = d.distance;
     ws.pair_travel_reference[p] = travel;
     scan.penetration = scan.penetration || d.penetrating;
@@ -335,7 +336,8 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     // Manifolds for obstacle pairs only: link-link contacts are between rounded housings, where the nearest
     // point is unique, and probing them would double the cost of a cycle.
     if (!self && !d.penetrating && d.distance <= clearance + config.detection_margin) {
-      addManifoldPoints(ws, a, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], b, X_SB, contact, scan);
+      addManifoldPoints(ws, a, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], b, X_SB, contact, cutoff,
+                        scan);
     }
   }
   if (dynamic_obstacles != nullptr) {
@@ -636,7 +638,6 @@ Workspace::Workspace(const SceneModel& model)
       pair_distance_reference(model.pairs.size(), -std::numeric_limits<double>::infinity()),
       pair_travel_reference(model.pairs.size(), 0.0),
       lambda_by_pair(model.pairs.size() * kManifoldSlots, 0.0),
-      request_fast(true, false, 0.0, 0.0, 1e-9, fcl::GST_INDEP),
       collision_request(1, true, 1, false, true, fcl::GST_INDEP) {
   for (std::size_t o = 0; o < model.obstacles.size(); ++o) X_S_obstacle_geometry[o] = model.obstacles[o].X_LG;
   // Placements start at the identity; no distance is remembered yet, so the first displacement is moot.
@@ -669,6 +670,8 @@ bool attachShape(const SceneModel& model, Workspace& workspace, const std::strin
   const std::string slot_name = chain_name + "/slot" + std::to_string(slot);
   for (std::size_t b = 0; b < model.robot_bodies.size(); ++b) {
     if (model.robot_bodies[b].name != slot_name) continue;
+    // The kernel measures robot bodies by their support mapping: a mesh attachment would have no distance.
+    if (geometry && !distance::hasSupportShape(*geometry)) return false;
     CollisionBody& body = workspace.robot_bodies[b];
     body.link = link;
     body.X_LG = X_LG;

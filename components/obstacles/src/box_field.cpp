@@ -1,6 +1,6 @@
 #include "cdik/obstacles/box_field.hpp"
 
-#include "cdik/obstacles/convex_box_distance.hpp"
+#include "cdik/core/distance/gjk_distance.hpp"
 
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/convex.h>
@@ -123,8 +123,8 @@ BodyInMap BodyInMap::make(const fcl::CollisionGeometryd& geometry, const fcl::Tr
                           const Eigen::Vector3d& p_SoCenter_S, double radius, const Eigen::Isometry3d& X_MS) noexcept {
   BodyInMap body;
   body.geometry = &geometry;
-  body.exact_gjk = supportsConvexBoxDistance(geometry);
   body.X_MG = X_MS * X_SG;
+  body.exact_gjk = core::distance::makeSupportShape(geometry, body.X_MG, body.shape_M);
   body.sphere_center_M = X_MS * p_SoCenter_S;
   body.sphere_radius = radius;
   const Eigen::Matrix3d R_MG = body.X_MG.linear();
@@ -289,12 +289,13 @@ void BoxField::query(const BodyInMap& body, double max_distance, HitSet& hits, d
     Eigen::Vector3d p_A;
     Eigen::Vector3d p_B;
     if (body.exact_gjk) {
-      const ConvexBoxResult exact = convexBoxDistance(*body.geometry, body.X_MG, box.center_M, box.half_M);
+      const core::distance::GjkResult exact = core::distance::gjkDistance(
+          body.shape_M, core::distance::boxShape(Eigen::Matrix3d::Identity(), box.center_M, box.half_M));
       distance = exact.distance;
-      p_A = exact.p_body_M;
-      p_B = exact.p_box_M;
+      p_A = exact.p_A_S;
+      p_B = exact.p_B_S;
     } else {
-      // Other shapes: FCL's GJK (its distances can be too large for convex shapes, see convex_box_distance.hpp).
+      // Other shapes: FCL's GJK (its distances can be too large for convex shapes, see core/distance/gjk_distance.hpp).
       const fcl::Boxd shape(2.0 * box.half_M);
       fcl::Transform3d X_MB = fcl::Transform3d::Identity();
       X_MB.translation() = box.center_M;

@@ -1,13 +1,16 @@
 // Proves that step() does not touch the heap after construction: every malloc/calloc/realloc (operator new
-// goes through malloc) of the process is counted while 10,000 cycles run, FCL distance queries included.
+// goes through malloc) of the process is counted while 10,000 cycles run, the distance kernel's convex and
+// mesh (BVH) queries included.
 // A separate executable, because replacing malloc must not affect the other tests. Skipped under ASan,
 // which owns malloc.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
 
 #include "cdik/core/ik_search.hpp"
+#include "cdik/core/mesh_io.hpp"
 #include "cdik/core/motion_core.hpp"
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
@@ -81,9 +84,28 @@ long allocationsOver(const SceneModel& model, const ControllerConfig& config, co
   return g_allocations.load();
 }
 
-TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {
-  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
-  const SceneFile scene = loadSceneFile("ur10e_box");
+/// The tool pressing on the front face of ur10e_box's box and sliding along it; the box as given, or as a
+/// triangle mesh (non-convex path: the kernel walks its BVH).
+void expectNoAllocationPressingOnTheBox(bool box_as_mesh) {
+  SceneFile scene = loadSceneFile("ur10e_box");
+  if (box_as_mesh) {
+    TriangleMesh box;
+    const Eigen::Vector3d half(0.18, 0.12, 0.18);
+    for (int i = 0; i < 8; ++i) {
+      box.vertices.emplace_back((i & 1) ? half.x() : -half.x(), (i & 2) ? half.y() : -half.y(),
+                                (i & 4) ? half.z() : -half.z());
+    }
+    box.triangles = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                     {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+    const std::string path = (std::filesystem::temp_directory_path() / "cdik_alloc_box_mesh.stl").string();
+    writeBinaryStl(path, box);
+    for (ObstacleSpec& obstacle : scene.spec.obstacles) {
+      if (obstacle.name != "box") continue;
+      obstacle.shape = ShapeSpec{};
+      obstacle.shape.type = ShapeSpec::Type::kMesh;
+      obstacle.shape.mesh_uri = path;
+    }
+  }
   const SceneModel model = buildScene(scene.spec);
   // The tool presses on the front face of the box and slides along it: contacts in most cycles.
   std::vector<std::array<ChainTarget, kMaxChains>> path;
@@ -101,6 +123,16 @@ TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {
   const long allocations = allocationsOver(model, scene.config, start->q, path, 10000, contact_cycles);
   EXPECT_GT(contact_cycles, 9000) << "the test must exercise the contact path";
   EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
+}
+
+TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {
+  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
+  expectNoAllocationPressingOnTheBox(false);
+}
+
+TEST(StepAllocations, NoHeapAllocationAgainstATriangleMesh) {
+  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
+  expectNoAllocationPressingOnTheBox(true);
 }
 
 TEST(StepAllocations, NoHeapAllocationInTheBimanualScene) {

@@ -55,7 +55,7 @@ inline ObstacleSnapshot snapshotOf(std::shared_ptr<const BoxField> field) {
 }
 
 /// FCL's exact distance between the octree (placed at X_SM) and the geometry (at X_SG); < 0 when they overlap.
-/// libccd by default: FCL's GST_INDEP overestimates convex-box distances (convex_box_distance.hpp).
+/// libccd by default: FCL's GST_INDEP overestimates convex-box distances (core/distance/gjk_distance.hpp).
 inline double fclOctreeDistance(const std::shared_ptr<const octomap::OcTree>& tree, const Eigen::Isometry3d& X_SM,
                                 const fcl::CollisionGeometryd& geometry, const fcl::Transform3d& X_SG,
                                 fcl::GJKSolverType solver = fcl::GST_LIBCCD) {

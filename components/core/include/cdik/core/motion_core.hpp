@@ -10,8 +10,6 @@
 
 #include <fcl/narrowphase/collision_request.h>
 #include <fcl/narrowphase/collision_result.h>
-#include <fcl/narrowphase/distance_request.h>
-#include <fcl/narrowphase/distance_result.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
@@ -148,8 +146,6 @@ class Workspace {
   std::array<ChainJacobian, kMaxChains> J_tool;
   ChainMatrix M;
   SceneVector qd_desired;
-  fcl::DistanceRequestd request_fast;  ///< GJK without signed distance: allocation-free
-  fcl::DistanceResultd result;
   fcl::CollisionRequestd collision_request;  ///< penetration depth of overlapping pairs only
   fcl::CollisionResultd collision_result;
   /// The last command step() returned (the gate's fallback decelerates from it); valid once has_good_command.

@@ -6,7 +6,7 @@
 //  1. walks the tree, pruning by a lower bound on the body-box distance: the largest of the bounding sphere's,
 //     the body's exact axis-aligned box's (in M) and its oriented box's separating-axis bounds;
 //  2. takes the boxes whose bound is within `max_distance` in order of the bound, and measures each exactly
-//     (convex_box_distance.hpp: FCL 0.7's allocation-free GJK overestimates these distances), stopping when the
+//     (core/distance/gjk_distance.hpp: FCL 0.7's allocation-free GJK overestimates these distances), stopping when the
 //     bound passes the farthest hit kept;
 //  3. an overlapping box gets its depth from the separating axes of the box (the body's extent in M): the
 //     push-out is along the box face of least overlap, an upper bound of the true depth along a direction that
@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cdik/core/distance/support_shape.hpp"
 #include "cdik/core/dynamic_obstacles.hpp"
 
 namespace cdik::obstacles {
@@ -72,7 +73,8 @@ struct BodyInMap {
   Eigen::Matrix3d obb_axes_M;    ///< columns: the geometry's axes in M
   Eigen::Vector3d obb_half;
   bool obb_valid = false;
-  bool exact_gjk = false;  ///< convexBoxDistance handles the geometry (else FCL's GJK)
+  bool exact_gjk = false;                ///< the core's GJK handles the geometry (else FCL's GJK)
+  core::distance::SupportShape shape_M;  ///< the geometry at X_MG, when exact_gjk
 
   /// X_MS: pose of S in M. Scans a convex hull's vertices once for its exact bounds in M.
   static BodyInMap make(const fcl::CollisionGeometryd& geometry, const fcl::Transform3d& X_SG,

@@ -1,79 +1,20 @@
-#include "cdik/obstacles/convex_box_distance.hpp"
-
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/convex.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
+#include "cdik/core/distance/gjk_distance.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
-namespace cdik::obstacles {
+namespace cdik::core::distance {
 namespace {
 
 using Vec = Eigen::Vector3d;
 
 constexpr int kMaxIterations = 64;
-constexpr double kRelativeGap = 1e-12;  // on |v|^2: distance to ~5e-13 relative
+constexpr double kRelativeGap = 1e-12;  // on |v|^2: the bounds 5e-13 |v| apart
 constexpr double kTouching = 1e-18;     // |v|^2 below this (1e-9 m): touching
 
-/// The body's support point in M along d (not normalised), and its margin (a sphere is its centre + radius).
-class BodySupport {
- public:
-  BodySupport(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& X_MG)
-      : geometry_(geometry), R_MG_(X_MG.linear()), p_MG_(X_MG.translation()) {
-    if (geometry.getNodeType() == fcl::GEOM_SPHERE) margin_ = static_cast<const fcl::Sphered&>(geometry).radius;
-  }
-
-  Vec operator()(const Vec& d_M) const {
-    const Vec d = R_MG_.transpose() * d_M;
-    Vec s_G = Vec::Zero();
-    switch (geometry_.getNodeType()) {
-      case fcl::GEOM_CONVEX: {
-        const auto& vertices = static_cast<const fcl::Convexd&>(geometry_).getVertices();
-        double best = -std::numeric_limits<double>::infinity();
-        for (const Vec& v : vertices) {
-          const double projection = v.dot(d);
-          if (projection > best) {
-            best = projection;
-            s_G = v;
-          }
-        }
-        break;
-      }
-      case fcl::GEOM_BOX: {
-        const Vec half = 0.5 * static_cast<const fcl::Boxd&>(geometry_).side;
-        for (int i = 0; i < 3; ++i) s_G[i] = d[i] >= 0.0 ? half[i] : -half[i];
-        break;
-      }
-      case fcl::GEOM_CYLINDER: {
-        const auto& cylinder = static_cast<const fcl::Cylinderd&>(geometry_);
-        const double radial = std::hypot(d.x(), d.y());
-        if (radial > 0.0) {
-          s_G.x() = cylinder.radius * d.x() / radial;
-          s_G.y() = cylinder.radius * d.y() / radial;
-        }
-        s_G.z() = d.z() >= 0.0 ? 0.5 * cylinder.lz : -0.5 * cylinder.lz;
-        break;
-      }
-      default:  // sphere: its centre (the radius is the margin)
-        break;
-    }
-    return R_MG_ * s_G + p_MG_;
-  }
-
-  double margin() const { return margin_; }
-
- private:
-  const fcl::CollisionGeometryd& geometry_;
-  Eigen::Matrix3d R_MG_;
-  Vec p_MG_;
-  double margin_ = 0.0;
-};
-
-/// A GJK simplex: points w = a - b of the Minkowski difference with their body (a) and box (b) points.
+/// A GJK simplex: points w = a - b of the Minkowski difference with the points of a and b they come from.
 struct Simplex {
   std::array<Vec, 4> w;
   std::array<Vec, 4> a;
@@ -246,84 +187,76 @@ bool closestPoint(Simplex& s, Vec& v, std::array<double, 4>& weights) {
 
 }  // namespace
 
-bool supportsConvexBoxDistance(const fcl::CollisionGeometryd& geometry) {
-  switch (geometry.getNodeType()) {
-    case fcl::GEOM_CONVEX:
-    case fcl::GEOM_BOX:
-    case fcl::GEOM_SPHERE:
-    case fcl::GEOM_CYLINDER:
-      return true;
-    default:
-      return false;
-  }
-}
-
-ConvexBoxResult convexBoxDistance(const fcl::CollisionGeometryd& geometry, const Eigen::Isometry3d& X_MG,
-                                  const Eigen::Vector3d& box_center_M, const Eigen::Vector3d& box_half_M) noexcept {
-  const BodySupport body(geometry, X_MG);
-  auto box_support = [&](const Vec& d) {
-    Vec s;
-    for (int i = 0; i < 3; ++i) s[i] = box_center_M[i] + (d[i] >= 0.0 ? box_half_M[i] : -box_half_M[i]);
-    return s;
-  };
-  ConvexBoxResult result;
+GjkResult gjkDistance(const SupportShape& a, const SupportShape& b) noexcept {
+  GjkResult result;
   Simplex simplex;
   std::array<double, 4> weights{1.0, 0.0, 0.0, 0.0};
-  // Start from the support pair along the line between the centres.
-  Vec v = X_MG.translation() - box_center_M;
-  if (v.squaredNorm() == 0.0) v = Vec::UnitX();
-  simplex.a[0] = body(-v);
-  simplex.b[0] = box_support(v);
+  Vec v = a.centre() - b.centre();
+  if (!(v.squaredNorm() > 0.0)) v = Vec::UnitX();
+  simplex.a[0] = a.support(-v);
+  simplex.b[0] = b.support(v);
   simplex.w[0] = simplex.a[0] - simplex.b[0];
   simplex.size = 1;
   v = simplex.w[0];
+  double lower = 0.0;  // of the cores' distance
   bool overlap = false;
   for (result.iterations = 1; result.iterations <= kMaxIterations; ++result.iterations) {
     const double vv = v.squaredNorm();
-    if (vv <= kTouching) {
+    if (!(vv > kTouching)) {  // also a NaN shape: reported as overlapping, never as far
       overlap = true;
       break;
     }
-    const Vec a = body(-v);
-    const Vec b = box_support(v);
-    const Vec w = a - b;
-    if (vv - v.dot(w) <= kRelativeGap * vv) break;  // w brings no progress: v is the closest point
+    const Vec pa = a.support(-v);
+    const Vec pb = b.support(v);
+    const Vec w = pa - pb;
+    const double vw = v.dot(w);
+    lower = std::max(lower, vw / std::sqrt(vv));  // every point x of a - b has v.x >= v.w
+    if (vv - vw <= kRelativeGap * vv) {           // w brings no progress: v is the closest point
+      result.converged = true;
+      break;
+    }
     bool repeated = false;
     for (int i = 0; i < simplex.size; ++i)
       repeated = repeated || (simplex.w[static_cast<std::size_t>(i)] - w).squaredNorm() == 0.0;
     if (repeated) break;
     simplex.w[static_cast<std::size_t>(simplex.size)] = w;
-    simplex.a[static_cast<std::size_t>(simplex.size)] = a;
-    simplex.b[static_cast<std::size_t>(simplex.size)] = b;
+    simplex.a[static_cast<std::size_t>(simplex.size)] = pa;
+    simplex.b[static_cast<std::size_t>(simplex.size)] = pb;
     ++simplex.size;
     Vec next;
     if (!closestPoint(simplex, next, weights)) {
       overlap = true;
       break;
     }
-    if (next.squaredNorm() >= vv) break;  // no descent left (round-off): keep the previous v's simplex value
     v = next;
+    if (next.squaredNorm() >= vv) break;  // no descent left (round-off)
   }
+  const double margins = a.margin + b.margin;
   if (overlap) {
-    result.distance = 0.0;
+    result.overlapping = true;
     return result;
   }
-  result.p_body_M.setZero();
-  result.p_box_M.setZero();
+  Vec core_a = Vec::Zero();
+  Vec core_b = Vec::Zero();
   for (int i = 0; i < simplex.size; ++i) {
-    result.p_body_M += weights[static_cast<std::size_t>(i)] * simplex.a[static_cast<std::size_t>(i)];
-    result.p_box_M += weights[static_cast<std::size_t>(i)] * simplex.b[static_cast<std::size_t>(i)];
+    core_a += weights[static_cast<std::size_t>(i)] * simplex.a[static_cast<std::size_t>(i)];
+    core_b += weights[static_cast<std::size_t>(i)] * simplex.b[static_cast<std::size_t>(i)];
   }
-  const double core_distance = (result.p_body_M - result.p_box_M).norm();
-  const double margin = body.margin();
-  if (core_distance <= margin) {
-    result.distance = 0.0;
+  const Vec between = core_a - core_b;
+  const double core_distance = between.norm();
+  if (!(core_distance > margins) || !(core_distance * core_distance > kTouching)) {
+    result.overlapping = true;
     return result;
   }
-  // A sphere: its surface point lies towards the box.
-  result.p_body_M -= margin * (result.p_body_M - result.p_box_M) / core_distance;
-  result.distance = core_distance - margin;
+  const Vec n = between / core_distance;  // from b towards a
+  result.p_A_S = core_a - a.margin * n;
+  result.p_B_S = core_b + b.margin * n;
+  result.upper_bound = core_distance - margins;
+  result.lower_bound = std::max(0.0, std::min(lower, core_distance) - margins);
+  result.converged = result.converged || result.upper_bound - result.lower_bound <= kGjkAcceptedGap;
+  result.distance =
+      result.upper_bound - result.lower_bound <= kGjkAcceptedGap ? result.upper_bound : result.lower_bound;
   return result;
 }
 
-}  // namespace cdik::obstacles
+}  // namespace cdik::core::distance
