@@ -54,6 +54,7 @@ set(CDIK_VENV "${CMAKE_CURRENT_SOURCE_DIR}/.venv" CACHE PATH "Python venv with t
 
 add_subdirectory(components/msgs)
 add_subdirectory(components/core)
+add_subdirectory(components/reference)
 add_subdirectory(components/obstacles)
 if(CDIK_BUILD_NODE)
   add_subdirectory(components/ros_dds)

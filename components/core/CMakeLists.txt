@@ -22,11 +22,13 @@ install(TARGETS cdik_core EXPORT cdikTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 if(CDIK_BUILD_TESTS)
-  # The distance kernel's reference and its random cases: shared by the tests and the distance benchmark.
-  add_library(cdik_core_distance_cases STATIC tests/support/reference_distance.cpp tests/support/distance_cases.cpp)
+  # The distance kernel's random cases, measured by the kernel and by the reference: shared by the tests and the
+  # distance benchmark.
+  # (cdik_reference is defined after this folder: the link resolves at generation time.)
+  add_library(cdik_core_distance_cases STATIC tests/support/distance_cases.cpp)
   cdik_strict_warnings(cdik_core_distance_cases)
   target_include_directories(cdik_core_distance_cases PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/tests")
-  target_link_libraries(cdik_core_distance_cases PUBLIC cdik_core fcl)
+  target_link_libraries(cdik_core_distance_cases PUBLIC cdik_core cdik_reference fcl)
   file(GLOB cdik_core_test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp")
   if(cdik_core_test_sources)
     cdik_add_gtest(cdik_core_tests SOURCES ${cdik_core_test_sources} LIBS cdik_core cdik_core_distance_cases fcl)

@@ -55,7 +55,7 @@ target_link_libraries(cdik-operator PRIVATE cdik_node_app_support cdik_tools CLI
 
 add_executable(cdik-listener apps/cdik_listener.cpp)
 cdik_strict_warnings(cdik-listener)
-target_link_libraries(cdik-listener PRIVATE cdik_node_app_support CLI11::CLI11)
+target_link_libraries(cdik-listener PRIVATE cdik_node_app_support cdik_reference CLI11::CLI11)
 
 add_executable(cdik-latency-bench apps/cdik_latency_bench.cpp)
 cdik_strict_warnings(cdik-latency-bench)

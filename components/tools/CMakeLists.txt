@@ -3,7 +3,7 @@ add_library(cdik_tools STATIC
   src/circumnavigation.cpp src/track_output.cpp src/tracker.cpp src/tracking_metrics.cpp src/trajectory_csv.cpp)
 cdik_strict_warnings(cdik_tools)
 target_include_directories(cdik_tools PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
-target_link_libraries(cdik_tools PUBLIC cdik_core)
+target_link_libraries(cdik_tools PUBLIC cdik_core cdik_reference)
 
 foreach(app IN ITEMS track circumnavigation table1)
   add_executable(cdik-${app} apps/cdik_${app}.cpp)

@@ -6,6 +6,11 @@
 // row per command, --summary-json a machine-readable summary (the tests read it), --status-jsonl one JSON
 // line per status as it arrives.
 //
+// With --scene (the node's scene file or embedded scene), every command received is measured again after the run
+// by cdik_reference, which shares no code with the controller's distance kernel: the summary's
+// independent_min_distance_m (static obstacles; the OctoMap is not in the scene) and independent_min_self_distance_m
+// check the node's own min_distance from outside.
+//
 // Measures from the first command for --duration s (0: until the node reports STOPPED or its command writer
 // leaves), waiting up to --wait-first s for that first command.
 #include <CLI/CLI.hpp>
@@ -17,12 +22,17 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <set>
 
 #include "app_support.hpp"
+#include "cdik/core/scene_builder.hpp"
+#include "cdik/core/scene_file.hpp"
 #include "cdik/node/clock.hpp"
+#include "cdik/node/joint_naming.hpp"
+#include "cdik/reference/independent_distance.hpp"
 #include "cdik_msgs/msg/StatusPubSubTypes.h"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
 
@@ -204,6 +214,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-run", max_run, "s at most, whatever happens");
   app.add_option("--csv", csv_path, "one row per command: receive time, stamp, positions, velocities");
   app.add_option("--summary-json", json_path, "machine-readable summary");
+  std::string scene_path;
+  app.add_option("--scene", scene_path,
+                 "the node's scene (file or embedded name): measure every command by cdik_reference after the run");
   std::string status_lines_path;
   app.add_option("--status-jsonl", status_lines_path,
                  "one JSON line per status as it arrives (cycle, state, minimum distance, parameter adoption, "
@@ -313,6 +326,42 @@ int main(int argc, char** argv) {
       }
     }
 
+    // The commands measured again, independently of the node (see the top of this file).
+    double independent_min_distance = std::numeric_limits<double>::infinity();
+    double independent_min_self_distance = std::numeric_limits<double>::infinity();
+    long independent_measured = 0;
+    if (!scene_path.empty() && !records.empty()) {
+      const cdik::core::SceneFile scene = cdik::core::loadSceneFile(scene_path);
+      const cdik::core::SceneModel model = cdik::core::buildScene(scene.spec);
+      // The node's joint names: URDF names, or prefixed by the chain (node_config.hpp, JointNamePrefix).
+      std::vector<int> index;
+      for (const auto prefix : {node::JointNamePrefix::kAuto, node::JointNamePrefix::kChain}) {
+        index.clear();
+        for (const std::string& joint : node::sceneJointNames(model, prefix)) {
+          const auto found = std::find(names.begin(), names.end(), joint);
+          if (found == names.end()) break;
+          index.push_back(static_cast<int>(found - names.begin()));
+        }
+        if (static_cast<int>(index.size()) == model.total_dof) break;
+      }
+      if (static_cast<int>(index.size()) != model.total_dof) {
+        throw std::runtime_error("--scene " + scene_path + ": the commands do not name the scene's joints");
+      }
+      cdik::reference::IndependentDistance independent(model);
+      cdik::core::SceneVector q(model.total_dof);
+      for (const CommandRecord& record : records) {
+        if (record.position.size() != names.size()) continue;
+        for (int i = 0; i < model.total_dof; ++i)
+          q[i] = record.position[static_cast<std::size_t>(index[static_cast<std::size_t>(i)])];
+        const cdik::reference::SceneDistance d = independent.at(q);
+        for (std::size_t c = 0; c < model.chains.size(); ++c) {
+          independent_min_distance = std::min(independent_min_distance, d.min_distance[c]);
+          independent_min_self_distance = std::min(independent_min_self_distance, d.min_self_distance[c]);
+        }
+        ++independent_measured;
+      }
+    }
+
     std::lock_guard<std::mutex> lock(status.mutex);
     std::vector<double> position_errors = status.position_error_mm;
     std::vector<double> orientation_errors = status.orientation_error_deg;
@@ -383,6 +432,11 @@ int main(int argc, char** argv) {
       json.integer("rejected_inputs", static_cast<long long>(status.last.rejected_input_count()));
       json.texts("rejections", rejections);
       json.number("min_distance_m", std::isfinite(status.min_distance) ? status.min_distance : -1.0);
+      json.integer("independent_commands_measured", independent_measured);
+      json.number("independent_min_distance_m",
+                  std::isfinite(independent_min_distance) ? independent_min_distance : -1.0);
+      json.number("independent_min_self_distance_m",
+                  std::isfinite(independent_min_self_distance) ? independent_min_self_distance : -1.0);
       json.text("closest_pair", status.closest_pair);
       json.number("min_self_distance_m", std::isfinite(status.min_self_distance) ? status.min_self_distance : -1.0);
       json.number("tracking_error_median_mm", error_median);

@@ -72,7 +72,7 @@ def load(summary):
 
 def test_commands_at_125_hz(run):
     node = run("node", [NODE, "--config", write_config(run.dir, run.domain)])
-    listener, summary = listener_summary(run, "listener", "--duration", "4")
+    listener, summary = listener_summary(run, "listener", "--duration", "4", "--scene", "ur10e_box")
     operator = run("operator", [OPERATOR, "--domain", run.domain, "--duration", "6"])
     finish(listener)
     finish(operator)
@@ -88,6 +88,9 @@ def test_commands_at_125_hz(run):
     assert "TRACKING" in result["states"], result
     assert result["max_velocity"] > 0.0, result
     assert result["min_distance_m"] >= 0.0, result
+    # Every command measured again by cdik_reference (not the node's kernel): the clearance held.
+    assert result["independent_commands_measured"] == result["commands"], result
+    assert result["independent_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result
 
 
 def test_pose_trigger_follows_the_poses(run):
@@ -279,7 +282,8 @@ def drive_through(run, name, map_args=None, duration=5.5, config_extra=""):
     directory.mkdir(exist_ok=True)
     config = write_config(directory, run.domain, config_extra)
     node = run(f"{name}_node", [NODE, "--config", config])
-    listener, summary = listener_summary(run, f"{name}_listener", "--duration", duration)  # sees every status
+    listener, summary = listener_summary(run, f"{name}_listener", "--duration", duration,  # sees every status
+                                         "--scene", "ur10e_box")
     maps_output = ""
     if map_args is not None:
         publisher = run(f"{name}_maps", [MAP_PUBLISHER, "--domain", run.domain, *map_args])
@@ -308,6 +312,10 @@ def test_octomap_blocking_the_path_changes_the_commands(run):
     # ... keeping the clearance from the voxels, and from everything else.
     assert with_map["map_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, with_map
     assert with_map["min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, with_map
+    # The box's clearance, as cdik_reference measures the commands (independent of the node's kernel; the map's
+    # voxels are not in the scene it measures).
+    for result in (without, with_map):
+        assert result["independent_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result
     assert 124.0 <= with_map["rate_hz"] <= 126.0, with_map
     assert with_map["gaps_over_deadline"] <= 3, with_map
     assert with_map["map_version_last"] == 1, with_map

@@ -11,6 +11,7 @@
 #include "cdik/core/embedded_description.hpp"
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
+#include "cdik/reference/independent_distance.hpp"
 #include "cdik/tools/circumnavigation.hpp"
 #include "cdik/tools/track_output.hpp"
 #include "cdik/tools/tracker.hpp"
@@ -60,8 +61,11 @@ int main(int argc, char** argv) {
     std::cout << "TABLE I (cdik): obstacle circumnavigation, ur10e_box, " << meshes
               << ", 125 Hz, T = " << scene.config.horizon << " s, reference " << reference.back().t << " s at "
               << speed * 1e3 << " mm/s mean\n";
-    std::cout
-        << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) | cycle us (med/p99)\n";
+    // The minimum distance twice: by cdik_reference at each commanded state (independent of the controller's
+    // distance kernel, the figure to trust) and as the controller reported it.
+    std::cout << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) ref / own"
+                 " | cycle us (med/p99)\n";
+    cdik::reference::IndependentDistance independent(model);
     for (double clearance_mm : clearances_mm) {
       cdik::core::ControllerConfig config = scene.config;
       config.clearance = clearance_mm * 1e-3;
@@ -83,9 +87,11 @@ int main(int argc, char** argv) {
                                 point.X_ST_reference = reference[cursor].X_ST;
                                 point.X_ST_achieved = row.output->X_ST_command[0];
                                 point.min_distance = row.output->chains[0].min_distance;
+                                point.independent_min_distance = independent.at(row.output->q_command).min_distance[0];
                                 points.push_back(point);
                                 cycle_us.push_back(row.output->total_time_us);
-                                if (tracked.is_open()) writeTrackRow(tracked, model, row);
+                                if (tracked.is_open())
+                                  writeTrackRow(tracked, model, row, point.independent_min_distance);
                               });
       const auto metrics = cdik::tools::computeTrackingMetrics(points);
       std::sort(cycle_us.begin(), cycle_us.end());
@@ -96,7 +102,8 @@ int main(int argc, char** argv) {
                 << std::setw(6) << metrics.velocity_error_mm_s.median << " +- " << std::setw(5)
                 << metrics.velocity_error_mm_s.iqr << " | " << std::setw(6) << metrics.angular_error_deg.median
                 << " +- " << std::setw(5) << metrics.angular_error_deg.iqr << " | " << std::setw(13)
-                << metrics.min_distance_mm << " | " << std::setprecision(1) << p50 << " / " << p99 << "\n";
+                << metrics.independent_min_distance_mm << " / " << std::setw(5) << metrics.min_distance_mm << " | "
+                << std::setprecision(1) << p50 << " / " << p99 << "\n";
     }
     std::cout << "(paper, Table I: 5 +- 1.1, 9.8 +- 0.3, 15 +- 1.2 mm; e_v 0.3 +- 2.2, 0.5 +- 4.7, 0.9 +- 7.1 mm/s)\n";
   } catch (const std::exception& error) {

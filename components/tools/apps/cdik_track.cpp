@@ -3,9 +3,11 @@
 
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
+#include "cdik/reference/independent_distance.hpp"
 #include "cdik/tools/track_output.hpp"
 #include "cdik/tools/tracker.hpp"
 #include "cdik/tools/trajectory_csv.hpp"
@@ -45,9 +47,24 @@ int main(int argc, char** argv) {
     if (!out) throw std::runtime_error("cannot write " + out_path);
     cdik::tools::writeTrackHeader(out, model);
     const double end = samples.back().t;
+    // Every commanded state measured again by cdik_reference, independent of the controller's kernel.
+    cdik::reference::IndependentDistance independent(model);
+    cdik::reference::SceneDistance measured;
+    double measured_t = -1e300;
+    double independent_minimum = std::numeric_limits<double>::infinity();
+    double own_minimum = std::numeric_limits<double>::infinity();
     const auto summary = cdik::tools::runTracker(
         model, scene.config, samples, options,
-        [&](const cdik::tools::TrackedRow& row) { writeTrackRow(out, model, row); },
+        [&](const cdik::tools::TrackedRow& row) {
+          if (row.t != measured_t) {  // once per cycle, for all its chains
+            measured = independent.at(row.output->q_command);
+            measured_t = row.t;
+          }
+          const auto chain = static_cast<std::size_t>(row.chain);
+          independent_minimum = std::min(independent_minimum, measured.min_distance[chain]);
+          own_minimum = std::min(own_minimum, row.output->chains[chain].min_distance);
+          writeTrackRow(out, model, row, measured.min_distance[chain]);
+        },
         [&](double t) { std::cerr << "cdik-track: t = " << t << " / " << end << " s\r" << std::flush; });
     std::cerr << "\n";
     std::cout << "cdik-track: scene " << scene.source << ", clearance " << scene.config.clearance << " m, "
@@ -55,6 +72,8 @@ int main(int argc, char** argv) {
               << "cdik-track: start state (" << summary.initial_q_origin << "): ["
               << summary.initial_q.transpose().format(Eigen::IOFormat(6, 0, ", ", ", ")) << "] rad, minimum distance "
               << summary.initial_min_distance << " m\n"
+              << "cdik-track: minimum obstacle distance " << independent_minimum
+              << " m (cdik_reference, at the commanded states), " << own_minimum << " m (the controller's own)\n"
               << "cdik-track: wrote " << out_path << "\n";
   } catch (const std::exception& error) {
     std::cerr << "cdik-track: error: " << error.what() << "\n";

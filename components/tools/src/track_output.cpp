@@ -1,5 +1,6 @@
 #include "cdik/tools/track_output.hpp"
 
+#include <cmath>
 #include <iomanip>
 
 namespace cdik::tools {
@@ -44,10 +45,11 @@ void writeTrackHeader(std::ostream& out, const core::SceneModel& model) {
   out << "t,chain";
   for (const std::string& joint : joints) out << ",q_" << joint;
   for (const std::string& joint : joints) out << ",qd_" << joint;
-  out << ",x,y,z,qx,qy,qz,qw,min_distance,active,cycle_us,ik_us,cds_us,closest\n";
+  out << ",x,y,z,qx,qy,qz,qw,min_distance,independent_min_distance,active,cycle_us,ik_us,cds_us,closest\n";
 }
 
-void writeTrackRow(std::ostream& out, const core::SceneModel& model, const TrackedRow& row) {
+void writeTrackRow(std::ostream& out, const core::SceneModel& model, const TrackedRow& row,
+                   double independent_min_distance) {
   const core::ChainModel& chain = model.chains[static_cast<std::size_t>(row.chain)];
   const core::StepOutput& output = *row.output;
   const std::size_t widest = jointColumns(model).size();
@@ -64,8 +66,9 @@ void writeTrackRow(std::ostream& out, const core::SceneModel& model, const Track
   const Eigen::Quaterniond q(X.linear());
   const core::ChainReport& report = output.chains[static_cast<std::size_t>(row.chain)];
   out << ',' << X.translation().x() << ',' << X.translation().y() << ',' << X.translation().z() << ',' << q.x() << ','
-      << q.y() << ',' << q.z() << ',' << q.w() << ',' << report.min_distance << ','
-      << (report.constraints_active ? 1 : 0) << ',' << std::setprecision(4) << output.total_time_us << ','
+      << q.y() << ',' << q.z() << ',' << q.w() << ',' << report.min_distance << ',';
+  if (std::isfinite(independent_min_distance)) out << independent_min_distance;
+  out << ',' << (report.constraints_active ? 1 : 0) << ',' << std::setprecision(4) << output.total_time_us << ','
       << output.ik_time_us << ',' << output.cds_time_us << ',' << closestPairName(model, report) << '\n';
 }
 

@@ -33,12 +33,14 @@ TrackingMetrics computeTrackingMetrics(const std::vector<TrackingPoint>& points)
   metrics.points = points.size();
   std::vector<double> position, velocity, angle;
   double min_distance = std::numeric_limits<double>::infinity();
+  double independent_min_distance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < points.size(); ++i) {
     const TrackingPoint& p = points[i];
     position.push_back(1e3 * (p.X_ST_reference.translation() - p.X_ST_achieved.translation()).norm());
     const Eigen::AngleAxisd error(p.X_ST_reference.linear() * p.X_ST_achieved.linear().transpose());
     angle.push_back(std::abs(error.angle()) * 180.0 / M_PI);
     min_distance = std::min(min_distance, p.min_distance);
+    independent_min_distance = std::min(independent_min_distance, p.independent_min_distance);
     if (i > 0 && i + 1 < points.size()) {
       const double span = points[i + 1].t - points[i - 1].t;
       const Eigen::Vector3d v_reference =
@@ -52,6 +54,7 @@ TrackingMetrics computeTrackingMetrics(const std::vector<TrackingPoint>& points)
   metrics.velocity_error_mm_s = spreadOf(velocity);
   metrics.angular_error_deg = spreadOf(angle);
   metrics.min_distance_mm = 1e3 * min_distance;
+  metrics.independent_min_distance_mm = 1e3 * independent_min_distance;
   return metrics;
 }
 

@@ -195,8 +195,8 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
       X_SB.linear() = X_SA.linear() * turn;
       X_SB.translation() = X_SA * offset;
     };
-    const reference::Polytope A = reference::placed(hull, X_SA);
-    reference::Answer expected;
+    const cdik::reference::Polytope A = cdik::reference::placed(hull, X_SA);
+    cdik::reference::Answer expected;
     std::shared_ptr<fcl::CollisionGeometryd> b;
     const Mesh* mesh = nullptr;
     switch (kind) {
@@ -208,7 +208,7 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
           placeNear(hull_radius_[other]);
         }
         b = hulls_[other];
-        expected = reference::distance(A, reference::placed(*hulls_[other], X_SB));
+        expected = cdik::reference::distance(A, cdik::reference::placed(*hulls_[other], X_SB));
         break;
       }
       case DistancePairKind::kHullBox: {
@@ -220,14 +220,14 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
           placeNear(half.norm());
         }
         b = std::make_shared<fcl::Boxd>(2.0 * half);
-        expected = reference::distance(A, reference::boxPolytope(X_SB, half));
+        expected = cdik::reference::distance(A, cdik::reference::boxPolytope(X_SB, half));
         break;
       }
       case DistancePairKind::kHullSphere: {
         const double r = logUniform(random_, 0.002, 0.2);
         placeNear(r);
         b = std::make_shared<fcl::Sphered>(r);
-        expected = reference::distance(A, reference::Sphere{X_SB.translation(), r});
+        expected = cdik::reference::distance(A, cdik::reference::Sphere{X_SB.translation(), r});
         break;
       }
       case DistancePairKind::kHullCylinder: {
@@ -235,7 +235,7 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
         const double half_length = logUniform(random_, 0.005, 0.3);
         placeNear(std::hypot(r, half_length));
         b = std::make_shared<fcl::Cylinderd>(r, 2.0 * half_length);
-        expected = reference::distance(A, reference::Cylinder{X_SB.linear(), X_SB.translation(), r, half_length});
+        expected = cdik::reference::distance(A, cdik::reference::Cylinder{X_SB.linear(), X_SB.translation(), r, half_length});
         break;
       }
       case DistancePairKind::kHullMesh: {
@@ -254,9 +254,9 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
         X_SB.translation() =
             X_SA.translation() + randomUnit(random_) * radius_a * uniform(random_, 0.3, 1.6) - X_SB.linear() * p_M;
         b = mesh->model;
-        reference::Polytope placed_mesh = mesh->triangles;
+        cdik::reference::Polytope placed_mesh = mesh->triangles;
         for (Vec& vertex : placed_mesh.vertices) vertex = X_SB * vertex;
-        expected = reference::meshDistance(A, placed_mesh);
+        expected = cdik::reference::meshDistance(A, placed_mesh);
         break;
       }
     }

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "support/reference_distance.hpp"
+#include "cdik/reference/reference_distance.hpp"
 
 namespace cdik::core::testing {
 
@@ -48,7 +48,7 @@ class DistanceCases {
  private:
   struct Mesh {
     std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> model;
-    reference::Polytope triangles;  // in the mesh frame
+    cdik::reference::Polytope triangles;  // in the mesh frame
     double radius = 0.0;
   };
   std::mt19937_64 random_;

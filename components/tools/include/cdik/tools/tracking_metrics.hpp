@@ -14,7 +14,8 @@ struct TrackingPoint {
   double t = 0.0;  ///< s
   Eigen::Isometry3d X_ST_reference;
   Eigen::Isometry3d X_ST_achieved;
-  double min_distance = 0.0;  ///< m
+  double min_distance = 0.0;              ///< m, the controller's own figure (its kernel)
+  double independent_min_distance = 0.0;  ///< m, by cdik_reference at the commanded state
 };
 
 struct Spread {
@@ -27,7 +28,8 @@ struct TrackingMetrics {
   Spread position_error_mm;
   Spread velocity_error_mm_s;
   Spread angular_error_deg;
-  double min_distance_mm = 0.0;
+  double min_distance_mm = 0.0;              ///< the controller's own figure
+  double independent_min_distance_mm = 0.0;  ///< cdik_reference's
   std::size_t points = 0;
 };
 

@@ -1,11 +1,11 @@
-#include "support/reference_distance.hpp"
+#include "cdik/reference/reference_distance.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
-namespace cdik::core::testing::reference {
+namespace cdik::reference {
 namespace {
 
 using Vec = Eigen::Vector3d;
@@ -332,4 +332,4 @@ Answer meshDistance(const Polytope& A, const Polytope& mesh_B) {
   return best;
 }
 
-}  // namespace cdik::core::testing::reference
+}  // namespace cdik::reference

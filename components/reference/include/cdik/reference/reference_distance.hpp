@@ -1,7 +1,7 @@
 #pragma once
 // A reference for the distance kernel (core/distance) that shares no code with it: brute force over feature
 // pairs (vertex-triangle, edge-edge, and for a cylinder vertex-solid, edge-solid by a 1-D convex search and
-// face-support), every answer certified by a separating slab. Slow; tests and the distance benchmark only.
+// face-support), every answer certified by a separating slab. Slow: for tests, benchmarks and the offline tools
 //
 // The certificate: with p_A on A, p_B on B and n = (p_B - p_A) / |p_B - p_A|, the slab between A's support
 // plane along n and B's along -n separates them, so the true distance lies in [slab width, |p_B - p_A|]; an
@@ -16,7 +16,7 @@
 #include <array>
 #include <vector>
 
-namespace cdik::core::testing::reference {
+namespace cdik::reference {
 
 struct Polytope {
   std::vector<Eigen::Vector3d> vertices;
@@ -54,4 +54,4 @@ Answer distance(const Polytope& A, const Cylinder& B);
 /// triangle overlaps A.
 Answer meshDistance(const Polytope& A, const Polytope& mesh_B);
 
-}  // namespace cdik::core::testing::reference
+}  // namespace cdik::reference
