@@ -445,10 +445,78 @@ void addContactRow(const SceneModel& model, Workspace& ws, int row, int body, co
   for (int i = 0; i < chain.dof(); ++i) ws.J_N(row, chain.dof_offset + i) += sign * normal.dot(Jv.col(i));
 }
 
-/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates. Writes q(X+) into q_predicted.
+const JointModel& limitOf(const SceneModel& model, int scene_joint) {
+  for (const ChainModel& chain : model.chains) {
+    if (scene_joint < chain.dof_offset + chain.dof()) {
+      return chain.joints[static_cast<std::size_t>(scene_joint - chain.dof_offset)];
+    }
+  }
+  return model.chains.back().joints.back();
+}
+
+int chainOfJoint(const SceneModel& model, int scene_joint) {
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    if (scene_joint < model.chains[c].dof_offset + model.chains[c].dof()) return static_cast<int>(c);
+  }
+  return static_cast<int>(model.chains.size()) - 1;
+}
+
+/// The LCP on the regularised Delassus matrix G_r = G + eps D (D = diag G), without the regularisation's bias:
+/// G_r alone satisfies G lambda >= eta only up to eps D lambda (millimetres at a hard push), so the solve is
+/// repeated with eta + eps D lambda of the previous pass (the proximal-point iteration, warm started), whose
+/// fixed point solves the unregularised LCP, until the bias moves by less than a tenth of the PGS tolerance.
+/// G_r keeps every pass well posed when redundant contacts (a manifold) make G singular. Usually one or two
+/// passes; many only when a limit and a contact nearly oppose each other (large multipliers).
+PgsResult solveWithoutRegularisationBias(const ControllerConfig& config, Workspace& ws, ContactVector& lambda) {
+  constexpr int kMaxProximalPasses = 40;
+  const ContactVector eta = ws.eta;  // fixed capacity: no allocation
+  PgsResult pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, lambda, &ws.pgs_scratch);
+  for (int pass = 0; pass < kMaxProximalPasses; ++pass) {
+    double moved = 0.0;
+    for (Eigen::Index k = 0; k < eta.size(); ++k) {
+      const double bias = kDelassusRegularisation / (1.0 + kDelassusRegularisation) * ws.G(k, k) * lambda[k];
+      moved = std::max(moved, std::abs(eta[k] + bias - ws.eta[k]));
+      ws.eta[k] = eta[k] + bias;
+    }
+    if (!(moved > 0.1 * config.pgs_tolerance)) break;
+    const PgsResult again =
+        solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, lambda, &ws.pgs_scratch);
+    pgs.iterations += again.iterations;
+    pgs.converged = again.converged;
+    pgs.residual = again.residual;
+  }
+  ws.eta = eta;
+  return pgs;
+}
+
+/// The joint-limit rows of the constrained dynamics: every joint that could reach a position limit within one
+/// horizon at its scaled velocity limit gets a unilateral row on its nearer limit, C = the gap to it, with the
+/// contacts' Baumgarte law (J qd >= -beta C / T). Solved with the contacts, a limit then never undoes a collision
+/// correction: the LCP finds the correction that respects both.
+void collectLimitRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws, const SceneVector& q) {
+  ws.limit_row_count = 0;
+  for (const ChainModel& chain : model.chains) {
+    for (int i = 0; i < chain.dof(); ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      if (!std::isfinite(joint.position_min) || !std::isfinite(joint.position_max)) continue;  // continuous
+      const int j = chain.dof_offset + i;
+      const double reach = joint.velocity_max * config.velocity_scaling * config.horizon;
+      const double below = q[j] - joint.position_min;
+      const double above = joint.position_max - q[j];
+      if (std::min(below, above) > reach) continue;
+      const auto row = static_cast<std::size_t>(ws.limit_row_count++);
+      ws.limit_joint[row] = j;
+      ws.limit_side[row] = below <= above ? 1.0 : -1.0;
+    }
+  }
+}
+
+/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates, over the contacts and the joint-limit
+/// rows. Writes q(X+) into q_predicted.
 PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
                                    const SceneVector& q, const SceneVector& qd_desired, StepOutput& output) {
-  const int s = ws.contact_count;
+  const int contacts = ws.contact_count;
+  const int s = contacts + ws.limit_row_count;
   const int N = model.total_dof;
   const double T = config.horizon;
   output.q_predicted = q + T * qd_desired;
@@ -460,10 +528,19 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   }
   PointJacobian Jv(3, kMaxJointsPerChain);
   ws.J_N.setZero(s, N);
-  for (int k = 0; k < s; ++k) {
+  ws.row_violation.resize(s);
+  for (int k = 0; k < contacts; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     addContactRow(model, ws, k, contact.body_a, contact.p_SoA_S, contact.normal_S, 1.0, Jv);
     if (contact.body_b >= 0) addContactRow(model, ws, k, contact.body_b, contact.p_SoB_S, contact.normal_S, -1.0, Jv);
+    ws.row_violation[k] = contact.distance - contact.clearance;
+  }
+  for (int r = 0; r < ws.limit_row_count; ++r) {
+    const int j = ws.limit_joint[static_cast<std::size_t>(r)];
+    const double side = ws.limit_side[static_cast<std::size_t>(r)];
+    ws.J_N(contacts + r, j) = side;  // d/dt (q - q_min) = qd; d/dt (q_max - q) = -qd
+    ws.row_violation[contacts + r] = side > 0.0 ? q[j] - limitOf(model, j).position_min
+                                                : limitOf(model, j).position_max - q[j];
   }
   // W^-1 J_N^T, chain block by chain block (W is block diagonal).
   ws.Winv_JNt.resize(N, s);
@@ -480,22 +557,29 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   ws.G.resize(s, s);
   ws.G.noalias() = ws.J_N * ws.Winv_JNt;
   // Contacts of one manifold are redundant (G is singular there) and PGS then crawls; a relative diagonal
-  // regularisation (constraint force mixing) makes the solution unique at a cost of 1e-3 of each multiplier's
-  // own effect.
+  // regularisation (constraint force mixing) makes the solution unique; solveWithoutRegularisationBias takes
+  // its bias back out.
   for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + kDelassusRegularisation;
   // eta of eq. (4): (-beta C / T - J_N V) / T, with C = d - rho_0 measured now and V the CLIK velocity.
   ws.eta.resize(s);
   ws.lambda.resize(s);
   const ContactVector JN_V = ws.J_N * qd_desired;
   for (int k = 0; k < s; ++k) {
-    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
-    const double violation = contact.distance - contact.clearance;
-    ws.eta[k] = (-config.baumgarte_beta * violation / T - JN_V[k]) / T;
-    ws.lambda[k] = contact.pair >= 0 ? ws.lambda_by_pair[warmStartSlot(contact)] : 0.0;
+    ws.eta[k] = (-config.baumgarte_beta * ws.row_violation[k] / T - JN_V[k]) / T;
+    ws.lambda[k] = 0.0;  // a limit row starts cold; a contact from its pair's last multiplier
+    if (k < contacts && ws.contacts[static_cast<std::size_t>(k)].pair >= 0) {
+      ws.lambda[k] = ws.lambda_by_pair[warmStartSlot(ws.contacts[static_cast<std::size_t>(k)])];
+    }
   }
-  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda, &ws.pgs_scratch);
+  pgs = solveWithoutRegularisationBias(config, ws, ws.lambda);
   std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
-  for (int k = 0; k < s; ++k) {
+  for (int r = 0; r < ws.limit_row_count; ++r) {
+    if (ws.lambda[contacts + r] > 0.0) {
+      output.chains[static_cast<std::size_t>(chainOfJoint(model, ws.limit_joint[static_cast<std::size_t>(r)]))]
+          .constraints_active = true;
+    }
+  }
+  for (int k = 0; k < contacts; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     if (contact.pair >= 0) ws.lambda_by_pair[warmStartSlot(contact)] = ws.lambda[k];
     if (ws.lambda[k] > 0.0) {
@@ -557,19 +641,18 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
                          const SceneVector& q, StepOutput& output) {
   PgsResult pgs;
   pgs.converged = true;
-  const int s = ws.contact_count;
+  const int s = ws.contact_count + ws.limit_row_count;
   if (s == 0) return pgs;
   const ContactVector JN_qd = ws.J_N * output.qd_command;
   ws.mu.resize(s);
   bool needed = false;
   for (int k = 0; k < s; ++k) {
-    const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
-    ws.eta[k] = -config.baumgarte_beta * (contact.distance - contact.clearance) / config.horizon - JN_qd[k];
+    ws.eta[k] = -config.baumgarte_beta * ws.row_violation[k] / config.horizon - JN_qd[k];
     needed = needed || ws.eta[k] > 0.0;
     ws.mu[k] = 0.0;
   }
   if (!needed) return pgs;
-  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu, &ws.pgs_scratch);
+  pgs = solveWithoutRegularisationBias(config, ws, ws.mu);
   output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
   for (const ChainModel& chain : model.chains) {
     limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + chain.dof_offset);
@@ -577,6 +660,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
       const int j = chain.dof_offset + i;
       const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
       output.q_command[j] = std::clamp(q[j] + dt * output.qd_command[j], joint.position_min, joint.position_max);
+      output.qd_command[j] = (output.q_command[j] - q[j]) / dt;  // a clamped position: the velocity that reaches it
     }
   }
   return pgs;
@@ -653,12 +737,13 @@ Workspace::Workspace(const SceneModel& model)
   }
   M.setZero(kMaxJointsPerChain, kMaxJointsPerChain);
   qd_desired.setZero(model.total_dof);
-  J_N.setZero(kMaxContacts, model.total_dof);
-  Winv_JNt.setZero(model.total_dof, kMaxContacts);
-  G.setZero(kMaxContacts, kMaxContacts);
-  eta.setZero(kMaxContacts);
-  lambda.setZero(kMaxContacts);
-  mu.setZero(kMaxContacts);
+  J_N.setZero(kMaxConstraintRows, model.total_dof);
+  Winv_JNt.setZero(model.total_dof, kMaxConstraintRows);
+  G.setZero(kMaxConstraintRows, kMaxConstraintRows);
+  eta.setZero(kMaxConstraintRows);
+  lambda.setZero(kMaxConstraintRows);
+  mu.setZero(kMaxConstraintRows);
+  row_violation.setZero(kMaxConstraintRows);
   last_good_q_command.setZero(model.total_dof);
   last_good_qd_command.setZero(model.total_dof);
 }
@@ -772,8 +857,10 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   const CollisionScan scan = scanContacts(model, config, ws, input.dynamic_obstacles, 0.0, output);
   if (scan.penetration) status = worse(status, StepStatus::kPenetration);
   if (scan.overflow) status = worse(status, StepStatus::kContactOverflow);
+  collectLimitRows(model, config, ws, q);
+  const bool constrained = ws.contact_count + ws.limit_row_count > 0;
   bool metric_ok = true;
-  if (ws.contact_count > 0) {
+  if (constrained) {
     for (std::size_t c = 0; c < model.chains.size(); ++c)
       metric_ok = factorMetric(model.chains[c], config, ws, c) && metric_ok;
   }
@@ -791,7 +878,7 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
 
   // 3. Optimal controller towards {q(X+), 0}, then symplectic Euler.
   optimalControl(model, config, dt, q, qd, output);
-  if (metric_ok && ws.contact_count > 0) {
+  if (metric_ok && constrained) {
     const PgsResult safety = projectCommand(model, config, ws, dt, q, output);
     output.safety_pgs = safety;
     if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);

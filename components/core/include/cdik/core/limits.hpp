@@ -10,6 +10,8 @@ inline constexpr int kMaxChains = 4;           ///< serial chains in one scene (
 inline constexpr int kMaxJointsPerChain = 12;  ///< actuated joints of one chain
 inline constexpr int kMaxDof = 24;             ///< actuated joints of the whole scene
 inline constexpr int kMaxContacts = 96;        ///< contacts (pairs within clearance + margin) in one cycle
+/// Rows of the constrained dynamics: the contacts, then at most one joint-limit row per joint.
+inline constexpr int kMaxConstraintRows = kMaxContacts + kMaxDof;
 
 /// Joint-space vector of the whole scene (all chains stacked in chain order): rad or m per joint.
 using SceneVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
@@ -19,13 +21,15 @@ using ChainVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJointsPerCha
 using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJointsPerChain>;
 /// n x n matrix of one chain (inertia, metric).
 using ChainMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJointsPerChain, kMaxJointsPerChain>;
-/// s x N contact Jacobian (contact rows over the scene's joints).
-using ContactJacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxContacts, kMaxDof>;
+/// s x N constraint Jacobian (contact rows, then joint-limit rows, over the scene's joints).
+using ContactJacobian =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxConstraintRows, kMaxDof>;
 /// N x s matrix (W^-1 J_N^T).
-using SceneByContact = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxContacts>;
+using SceneByContact = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraintRows>;
 /// s x s Delassus matrix.
-using DelassusMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxContacts, kMaxContacts>;
-/// s-vector over contacts.
-using ContactVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxContacts, 1>;
+using DelassusMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintRows, kMaxConstraintRows>;
+/// s-vector over the constraint rows.
+using ContactVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraintRows, 1>;
 
 }  // namespace cdik::core

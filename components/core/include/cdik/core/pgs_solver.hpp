@@ -29,8 +29,8 @@ struct PgsScratch {
   ActiveVector x;        ///< the active multipliers
   ContactVector lambda;  ///< the candidate solution
   ContactVector w;       ///< its velocity residual
-  std::array<int, kMaxContacts> active{};
-  std::array<bool, kMaxContacts> in_set{};
+  std::array<int, kMaxConstraintRows> active{};
+  std::array<bool, kMaxConstraintRows> in_set{};
 };
 
 /// Solves the LCP in place: `lambda` holds the warm start on entry (negative entries are projected) and the
