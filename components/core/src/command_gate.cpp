@@ -20,6 +20,8 @@ const char* toString(CommandProblem problem) {
       return "not finite";
     case CommandProblem::kOutsideLimits:
       return "outside the joint limits";
+    case CommandProblem::kClosesAContact:
+      return "closing a contact faster than its Baumgarte bound";
   }
   return "unknown";
 }
@@ -42,6 +44,16 @@ CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& c
         return CommandProblem::kOutsideLimits;
       }
     }
+  }
+  return CommandProblem::kNone;
+}
+
+CommandProblem contactBoundProblem(const ControllerConfig& config, const ContactJacobian& J_N,
+                                   const ContactVector& row_violation, int rows, const SceneVector& qd_command) noexcept {
+  const double tolerance = config.pgs_tolerance;  // m/s: the safety projection's LCP is in velocity units
+  for (int k = 0; k < rows; ++k) {
+    const double bound = -config.baumgarte_beta * row_violation[k] / config.horizon;
+    if (!(J_N.row(k).dot(qd_command) >= bound - tolerance)) return CommandProblem::kClosesAContact;
   }
   return CommandProblem::kNone;
 }

@@ -666,14 +666,27 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
   return pgs;
 }
 
+StepStatus commandStatus(CommandProblem problem) {
+  switch (problem) {
+    case CommandProblem::kNotFinite:
+      return StepStatus::kCommandNotFinite;
+    case CommandProblem::kClosesAContact:
+      return StepStatus::kCommandClosesContact;
+    default:
+      return StepStatus::kCommandOutsideLimits;
+  }
+}
+
 StepStatus worse(StepStatus a, StepStatus b) {
   // Order of severity: a refused command > invalid input > penetration > overflow > not converged > ok.
   auto rank = [](StepStatus s) {
     switch (s) {
       case StepStatus::kCommandNotFinite:
-        return 6;
+        return 9;
+      case StepStatus::kCommandClosesContact:
+        return 8;
       case StepStatus::kCommandOutsideLimits:
-        return 5;
+        return 7;
       case StepStatus::kInvalidInput:
         return 4;
       case StepStatus::kPenetration:
@@ -708,6 +721,8 @@ const char* toString(StepStatus status) {
       return "command not finite: decelerating from the last good command";
     case StepStatus::kCommandOutsideLimits:
       return "command outside the joint limits: decelerating from the last good command";
+    case StepStatus::kCommandClosesContact:
+      return "command closes a contact faster than its Baumgarte bound: decelerating from the last good command";
   }
   return "unknown";
 }
@@ -884,10 +899,13 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
     if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);
   }
   // 4. The command gate: a command that is not finite or breaks a limit is never returned.
-  const CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
+  CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
+  if (problem == CommandProblem::kNone && constrained && metric_ok) {
+    problem = contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count + ws.limit_row_count,
+                                  output.qd_command);
+  }
   if (problem != CommandProblem::kNone) {
-    status = worse(status, problem == CommandProblem::kNotFinite ? StepStatus::kCommandNotFinite
-                                                                 : StepStatus::kCommandOutsideLimits);
+    status = worse(status, commandStatus(problem));
     // From the last command the robot was sent, or (none yet) from the state, which is finite here.
     decelerationCommand(model, config, dt, ws.has_good_command ? ws.last_good_q_command : q,
                         ws.has_good_command ? ws.last_good_qd_command : qd, output.q_command, output.qd_command,

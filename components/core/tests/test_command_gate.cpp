@@ -105,5 +105,85 @@ TEST(CommandGate, StepWithANonFiniteStateDeceleratesFromTheLastCommandNeverTo0Ra
   EXPECT_TRUE(output.q_command.allFinite());
 }
 
+// Injected failures (issue 12, point 3): each ends in a deceleration from the last good command, with its reason.
+namespace injected {
+
+/// ur10e_box with the tool pressing 3 cm into the box's front face: contacts in every cycle once there.
+struct Pressing {
+  LoadedScene scene = loadScene("ur10e_box");
+  Workspace ws{scene.model};
+  StepInput input;
+  StepOutput output;
+
+  Pressing() {
+    input.targets[0].valid = true;
+    input.targets[0].X_ST.linear() << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+    input.targets[0].X_ST.translation() = Eigen::Vector3d(0.05, -0.65, 0.05);
+    input.q = defaultPosture(scene.model);
+    input.qd = SceneVector::Zero(scene.model.total_dof);
+  }
+  /// Runs `cycles` cycles from the current state, the state following the command; the target slides along x
+  /// by `slide` m a cycle.
+  void run(const SceneModel& model, const ControllerConfig& config, int cycles, double slide = 0.0) {
+    for (int k = 0; k < cycles; ++k) {
+      input.targets[0].X_ST.translation().x() += slide;
+      step(model, config, ws, input, output);
+      input.q = output.q_command;
+      input.qd = output.qd_command;
+    }
+  }
+  /// The tool at the face, pushed 3 cm into it and sliding along it at 5 cm/s: contacts active, arm moving.
+  void pressIntoTheBox() {
+    run(scene.model, scene.scene.config, 400);  // 3 cm in front of the face
+    input.targets[0].X_ST.translation().y() = -0.71;
+    run(scene.model, scene.scene.config, 150, 0.0004);
+    ASSERT_GT(output.contact_count, 0);
+    ASSERT_TRUE(output.chains[0].constraints_active);
+    ASSERT_GT(output.qd_command.cwiseAbs().maxCoeff(), 1e-3) << "the arm must be moving for a deceleration";
+  }
+};
+
+/// One cycle of `model`/`config` from the pressing state: the command must be the deceleration from the last
+/// good one, and the status `expected`.
+void expectDeceleration(Pressing& f, const SceneModel& model, const ControllerConfig& config, StepStatus expected) {
+  const SceneVector q_last = f.output.q_command;
+  const SceneVector qd_last = f.output.qd_command;
+  const StepStatus status = step(model, config, f.ws, f.input, f.output);
+  EXPECT_EQ(status, expected) << toString(status);
+  SceneVector q(model.total_dof), qd(model.total_dof), qdd(model.total_dof);
+  decelerationCommand(model, config, config.loopPeriod(), q_last, qd_last, q, qd, qdd);
+  EXPECT_TRUE(f.output.q_command.isApprox(q, 1e-12)) << f.output.q_command.transpose() << "\nvs " << q.transpose();
+  EXPECT_TRUE(f.output.qd_command.isApprox(qd, 1e-12));
+  EXPECT_TRUE(f.output.q_command.allFinite() && f.output.qd_command.allFinite());
+}
+
+TEST(CommandGateInjected, NonFiniteObstacleGeometryDecelerates) {
+  Pressing f;
+  f.pressIntoTheBox();
+  f.ws.X_S_obstacle_geometry[0].translation().x() = std::numeric_limits<double>::quiet_NaN();  // the box
+  expectDeceleration(f, f.scene.model, f.scene.scene.config, StepStatus::kCommandClosesContact);
+}
+
+TEST(CommandGateInjected, DegenerateJacobianDecelerates) {
+  Pressing f;
+  f.pressIntoTheBox();
+  SceneModel broken = f.scene.model;
+  broken.chains[0].joints[2].axis_J = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  // The broken solve predicts rest (finite), but its contact rows are NaN: the bound cannot be shown to hold.
+  expectDeceleration(f, broken, f.scene.scene.config, StepStatus::kCommandClosesContact);
+}
+
+TEST(CommandGateInjected, PgsIterationCapDecelerates) {
+  Pressing f;
+  f.pressIntoTheBox();
+  ControllerConfig capped = f.scene.scene.config;
+  capped.pgs_max_iterations = 0;  // the cap hit before the first sweep (one sweep and the exact refinement solve it)
+  // No warm start either (the last cycle's multipliers would already solve this one): PGS returns 0.
+  std::fill(f.ws.lambda_by_pair.begin(), f.ws.lambda_by_pair.end(), 0.0);
+  expectDeceleration(f, f.scene.model, capped, StepStatus::kCommandClosesContact);
+}
+
+}  // namespace injected
+
 }  // namespace
 }  // namespace cdik::core

@@ -40,6 +40,7 @@ enum class StepStatus : std::uint8_t {
   /// The command gate (command_gate.hpp) refused the computed command; the robot decelerates from the last good one.
   kCommandNotFinite,      ///< ... because it was not finite
   kCommandOutsideLimits,  ///< ... because it broke a joint position or velocity limit
+  kCommandClosesContact,     ///< ... because it closed a contact faster than eq. (2) allows
 };
 
 const char* toString(StepStatus status);
