@@ -4,13 +4,15 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${1:-$root/build}"
-[ -x "$build_dir/components/tools/cdik_bench_cycle" ] || "$root/deploy/build.sh" "$build_dir"
+[ -x "$build_dir/components/tools/cdik_bench_cycle" ] && [ -x "$build_dir/components/core/cdik-distance-check" ] || "$root/deploy/build.sh" "$build_dir"
 echo "=== Table I (embedded meshes)"
 "$build_dir/components/tools/cdik-table1"
 if [ -d "$root/../shared/data/ur_description" ]; then
   echo "=== Table I (real UR10e meshes from ../shared)"
   "$build_dir/components/tools/cdik-table1" --real-meshes "$root/../shared/data"
 fi
+echo "=== distance kernel vs. the reference, 1,000,000 random and adversarial pairs of each kind (~10 min on 2 cores)"
+"$build_dir/components/core/cdik-distance-check" --pairs 1000000
 echo "=== step() cycle time"
 "$build_dir/components/tools/cdik_bench_cycle" --benchmark_counters_tabular=true
 if [ -x "$build_dir/components/node/cdik-latency-bench" ]; then

@@ -5,7 +5,9 @@
 //   cdik-distance-check [--pairs N] [--threads T] [--seed S]
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -19,11 +21,16 @@ int main(int argc, char** argv) {
   app.add_option("--pairs", pairs, "pairs of each kind")->check(CLI::PositiveNumber);
   app.add_option("--threads", threads, "worker threads")->check(CLI::Range(1, 64));
   app.add_option("--seed", seed, "first random seed (one per thread and kind)");
+  std::vector<std::string> kinds;
+  app.add_option("--kinds", kinds, "only these kinds (hull-hull, hull-box, hull-sphere, hull-cylinder, hull-mesh)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
   bool ok = true;
   std::printf("%-14s %10s %10s %10s %10s %18s %14s\n", "kind", "pairs", "separated", "overlap", "disputed",
               "max overestimate", "max error");
   for (const auto kind : cdik::core::testing::kDistancePairKinds) {
+    const std::string name = cdik::core::testing::distancePairKindName(kind);
+    if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), name) == kinds.end()) continue;
     std::vector<cdik::core::testing::DistanceCaseStats> per_thread(static_cast<std::size_t>(threads));
     std::vector<std::thread> workers;
     for (int t = 0; t < threads; ++t) {

@@ -283,9 +283,12 @@ Answer distance(const Polytope& A, const Cylinder& B) {
     Vec x = a + 0.5 * (lo + hi) * (b - a);
     bool inside = false;
     Vec on = onCylinder(B, x, inside);
-    for (int k = 0; k < 50 && !inside; ++k) {
-      x = onSegment(on, a, b);
+    for (int k = 0; k < 1000 && !inside; ++k) {  // linear convergence: stop when the points no longer move
+      const Vec next = onSegment(on, a, b);
+      const bool settled = (next - x).squaredNorm() < 1e-34;
+      x = next;
       on = onCylinder(B, x, inside);
+      if (settled) break;
     }
     if (inside) return Answer{};
     consider(x, on);

@@ -83,6 +83,26 @@ TriangleMesh lBlock() {
   return mesh;
 }
 
+std::string describe(const fcl::CollisionGeometryd& geometry) {
+  std::ostringstream out;
+  out.precision(17);
+  switch (geometry.getNodeType()) {
+    case fcl::GEOM_BOX:
+      out << "box " << static_cast<const fcl::Boxd&>(geometry).side.transpose();
+      break;
+    case fcl::GEOM_SPHERE:
+      out << "sphere " << static_cast<const fcl::Sphered&>(geometry).radius;
+      break;
+    case fcl::GEOM_CYLINDER:
+      out << "cylinder r " << static_cast<const fcl::Cylinderd&>(geometry).radius << " lz "
+          << static_cast<const fcl::Cylinderd&>(geometry).lz;
+      break;
+    default:
+      out << "node type " << geometry.getNodeType();
+  }
+  return out.str();
+}
+
 }  // namespace
 
 const char* distancePairKindName(DistancePairKind kind) {
@@ -235,7 +255,8 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
         const double half_length = logUniform(random_, 0.005, 0.3);
         placeNear(std::hypot(r, half_length));
         b = std::make_shared<fcl::Cylinderd>(r, 2.0 * half_length);
-        expected = cdik::reference::distance(A, cdik::reference::Cylinder{X_SB.linear(), X_SB.translation(), r, half_length});
+        expected =
+            cdik::reference::distance(A, cdik::reference::Cylinder{X_SB.linear(), X_SB.translation(), r, half_length});
         break;
       }
       case DistancePairKind::kHullMesh: {
@@ -280,7 +301,7 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
     }
     if (error > stats.max_error) {
       std::ostringstream out;
-      out.precision(12);
+      out.precision(17);
       out << distancePairKindName(kind) << ", " << placementName(placement) << ", hull " << hull_index << ": kernel ";
       if (got.overlapping) {
         out << "overlapping";
@@ -291,8 +312,13 @@ void DistanceCases::run(DistancePairKind kind, long count, DistanceCaseStats& st
       if (expected.certified) {
         out << expected.distance << " m";
       } else {
-        out << "uncertified (overlap)";
+        out << "uncertified (overlap, or its interval [" << expected.lower_bound << ", " << expected.distance
+            << "] m too wide)";
       }
+      // The pair itself, to reproduce it: b's kind-specific size is in `b`.
+      const Eigen::Quaterniond R_a(X_SA.linear()), R_b(X_SB.linear());
+      out << "; X_SA p " << X_SA.translation().transpose() << " q " << R_a.coeffs().transpose() << ", X_SB p "
+          << X_SB.translation().transpose() << " q " << R_b.coeffs().transpose() << ", b " << describe(*b);
       stats.worst = out.str();
       stats.max_error = error;
     }
