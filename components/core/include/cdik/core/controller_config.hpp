@@ -15,8 +15,8 @@ struct ControllerConfig {
   double detection_margin = 0.010;      ///< contacts are collected within clearance + this margin, in m.
   double loop_rate = 125.0;             ///< control loop rate, in Hz (read-only at run time).
   double horizon = 0.2;                 ///< T: prediction horizon of the CDS and of the optimal controller, in s.
-  double position_gain = 20.0;          ///< K (position rows) of eq. (7), in 1/s.
-  double orientation_gain = 20.0;       ///< K (orientation rows) of eq. (7), in 1/s.
+  double position_gain = 40.0;          ///< K (position rows) of eq. (7), in 1/s (README "Gains": a sweep).
+  double orientation_gain = 40.0;       ///< K (orientation rows) of eq. (7), in 1/s.
   double max_tool_speed = 0.5;          ///< the CLIK task velocity K phi is saturated to this tool speed, in m/s.
   double max_tool_angular_speed = 2.0;  ///< ... and to this tool angular speed, in rad/s.
   double nullspace_gain = 1.0;          ///< gain of the posture attractor B (q~ - q) of eq. (7), in 1/s.
