@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cdik/core/distance/gjk_distance.hpp"
+
 namespace cdik::core {
 namespace {
 
@@ -139,14 +141,17 @@ std::string combinationProblem(const ControllerConfig& config) {
     return message.str();
   }
   // A pair becomes a contact within clearance + detection_margin; the tool (speed-limited by the CLIK
-  // saturation) must not cross that margin between two cycles, or it reaches the clearance unseen.
-  const double tool_travel = config.max_tool_speed * dt;
+  // saturation) must not cross that margin between two cycles, or it reaches the clearance unseen; the distance
+  // kernel's tolerance (it may report up to kGjkAcceptedGap more than the truth) comes on top. The other links
+  // are covered at run time: a pair's detection range grows by its bodies' speed bound times the horizon
+  // (motion_core.cpp, scanContacts), more than one cycle's travel since T >= dt.
+  const double tool_travel = config.max_tool_speed * dt + distance::kGjkAcceptedGap;
   if (config.detection_margin < tool_travel) {
     message << "detection_margin = " << config.detection_margin << " m with max_tool_speed = " << config.max_tool_speed
             << " m/s at loop_rate = " << config.loop_rate
-            << " Hz: the tool travels up to max_tool_speed / loop_rate = " << tool_travel
-            << " m in one cycle, across the margin before its contact is collected; allowed: "
-            << "detection_margin >= max_tool_speed / loop_rate = " << tool_travel << " m";
+            << " Hz: the tool travels up to max_tool_speed / loop_rate m in one cycle, across the margin before its"
+            << " contact is collected; allowed: detection_margin >= max_tool_speed / loop_rate + 1e-9 m (the distance"
+            << " kernel's tolerance) = " << tool_travel << " m";
     return message.str();
   }
   return {};

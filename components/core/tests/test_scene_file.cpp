@@ -73,10 +73,15 @@ TEST(SceneFile, UnstableOrUnsafeCombinationsAreRefusedWithTheRule) {
   // ... or the tool crosses the detection margin in one cycle (0.5 m/s * 8 ms = 4 mm).
   const std::string unseen = errorOf(std::string(kMinimal) + "parameters:\n  detection_margin: 0.003\n");
   EXPECT_NE(unseen.find("detection_margin = 0.003 m with max_tool_speed = 0.5 m/s"), std::string::npos) << unseen;
-  EXPECT_NE(unseen.find("detection_margin >= max_tool_speed / loop_rate = 0.004 m"), std::string::npos) << unseen;
-  // At the limits both are allowed.
-  EXPECT_NO_THROW(parseSceneYaml(std::string(kMinimal) + "parameters:\n  horizon: 0.008\n  detection_margin: 0.004\n",
-                                 "test.yaml", ""));
+  EXPECT_NE(unseen.find(
+                "detection_margin >= max_tool_speed / loop_rate + 1e-9 m (the distance kernel's tolerance) = 0.004 m"),
+            std::string::npos)
+      << unseen;
+  // At the limits both are allowed (the margin's limit includes the kernel's 1e-9 m).
+  EXPECT_NO_THROW(parseSceneYaml(
+      std::string(kMinimal) + "parameters:\n  horizon: 0.008\n  detection_margin: 0.004000001\n", "test.yaml", ""));
+  EXPECT_NE(errorOf(std::string(kMinimal) + "parameters:\n  detection_margin: 0.004\n").find("detection_margin"),
+            std::string::npos);
 }
 
 TEST(ControllerConfigRules, BoundariesOfTheCombinationRules) {
@@ -89,11 +94,12 @@ TEST(ControllerConfigRules, BoundariesOfTheCombinationRules) {
   EXPECT_NE(combinationProblem(config).find("overshoots"), std::string::npos);
   EXPECT_THROW(config.validate(), std::invalid_argument);
   config = ControllerConfig{};
-  config.loop_rate = 500.0;  // a faster loop allows a smaller margin for the same tool speed
-  config.detection_margin = 0.001;
+  config.loop_rate = 500.0;                // a faster loop allows a smaller margin for the same tool speed
+  config.detection_margin = 0.001 + 1e-9;  // one cycle's travel + the kernel's tolerance
   EXPECT_EQ(combinationProblem(config), "");
   config.max_tool_speed = 0.6;
-  EXPECT_NE(combinationProblem(config).find("detection_margin >= max_tool_speed / loop_rate = 0.0012 m"),
+  EXPECT_NE(combinationProblem(config).find(
+                "detection_margin >= max_tool_speed / loop_rate + 1e-9 m (the distance kernel's tolerance) = 0.0012 m"),
             std::string::npos)
       << combinationProblem(config);
 }

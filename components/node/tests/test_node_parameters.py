@@ -236,7 +236,7 @@ def test_every_rejection_keeps_the_old_value_and_reaches_the_status(run):
         (["set", "horizon", "0.006"], "horizon", "set_parameters",
          "overshoots for T < beta dt and diverges for T < beta dt / 2; allowed: horizon >= baumgarte_beta / loop_rate"),
         (["set", "max_tool_speed", "2.0"], "max_tool_speed", "set_parameters",
-         "allowed: detection_margin >= max_tool_speed / loop_rate = 0.016 m"),
+         "allowed: detection_margin >= max_tool_speed / loop_rate + 1e-9 m (the distance kernel's tolerance) = 0.016 m"),
     ]
     for arguments, name, source, fragment in cases:
         begin = len(status.poll())

@@ -65,7 +65,9 @@ TEST(ControllerParameters, UnstableCombinationsAreRefusedWithTheRuleAndNothingCh
   EXPECT_DOUBLE_EQ(config.horizon, core::ControllerConfig{}.horizon);
   const SetOutcome unseen = applyToControllerConfig(config, {{"max_tool_speed", 2.0}});
   EXPECT_FALSE(unseen.successful);
-  EXPECT_NE(unseen.reason.find("detection_margin >= max_tool_speed / loop_rate = 0.016 m"), std::string::npos)
+  EXPECT_NE(unseen.reason.find(
+                "detection_margin >= max_tool_speed / loop_rate + 1e-9 m (the distance kernel's tolerance) = 0.016 m"),
+            std::string::npos)
       << unseen.reason;
   // Together with a wider margin the same speed is fine (an atomic set of both).
   EXPECT_TRUE(applyToControllerConfig(config, {{"max_tool_speed", 2.0}, {"detection_margin", 0.02}}).successful);
