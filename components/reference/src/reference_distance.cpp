@@ -121,6 +121,16 @@ Vec onCylinder(const Cylinder& C, const Vec& x, bool& inside) {
   return C.R * local + C.p;
 }
 
+/// Keeps (p, q) in `best` when they are nearer than its points.
+void keepNearer(Answer& best, const Vec& p, const Vec& q) {
+  const double d = (p - q).norm();
+  if (d < best.distance) {
+    best.distance = d;
+    best.p_A = p;
+    best.p_B = q;
+  }
+}
+
 /// `support_A` = max over A of n.x, `support_B` = min over B of n.y, n the unit vector from p_A to p_B: the slab
 /// between them separates A from B, so its width bounds the distance from below.
 Answer certify(Answer answer, double support_A, double support_B) {
@@ -171,14 +181,7 @@ Answer distance(const Polytope& A, const Polytope& B) {
   const Features fb = features(B);
   Answer best;
   best.distance = std::numeric_limits<double>::infinity();
-  auto consider = [&](const Vec& p, const Vec& q) {
-    const double d = (p - q).norm();
-    if (d < best.distance) {
-      best.distance = d;
-      best.p_A = p;
-      best.p_B = q;
-    }
-  };
+  auto consider = [&best](const Vec& p, const Vec& q) { keepNearer(best, p, q); };
   for (const Vec& a : A.vertices) {
     for (const Vec& b : B.vertices) consider(a, b);
   }
@@ -239,14 +242,7 @@ Answer distance(const Polytope& A, const Cylinder& B) {
   Answer best;
   best.distance = std::numeric_limits<double>::infinity();
   bool overlap = false;
-  auto consider = [&](const Vec& p, const Vec& q) {
-    const double d = (p - q).norm();
-    if (d < best.distance) {
-      best.distance = d;
-      best.p_A = p;
-      best.p_B = q;
-    }
-  };
+  auto consider = [&best](const Vec& p, const Vec& q) { keepNearer(best, p, q); };
   for (const Vec& a : A.vertices) {
     bool inside = false;
     consider(a, onCylinder(B, a, inside));
