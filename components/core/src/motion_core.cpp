@@ -464,23 +464,25 @@ int chainOfJoint(const SceneModel& model, int scene_joint) {
 /// The LCP on the regularised Delassus matrix G_r = G + eps D (D = diag G), without the regularisation's bias:
 /// G_r alone satisfies G lambda >= eta only up to eps D lambda (millimetres at a hard push), so the solve is
 /// repeated with eta + eps D lambda of the previous pass (the proximal-point iteration, warm started), whose
-/// fixed point solves the unregularised LCP, until the bias moves by less than a tenth of the PGS tolerance.
-/// G_r keeps every pass well posed when redundant contacts (a manifold) make G singular. Usually one or two
-/// passes; many only when a limit and a contact nearly oppose each other (large multipliers).
+/// fixed point solves the unregularised LCP, until every row holds unregularised (G lambda >= eta to the PGS
+/// tolerance). The passes share one budget of pgs_max_iterations sweeps: a cycle never costs more than one
+/// capped solve (measured before the budget: redundant OctoMap contacts let lambda drift along G's null space
+/// and 40 passes took 6 ms in one cycle). G_r keeps every pass well posed when a manifold makes G singular.
 PgsResult solveWithoutRegularisationBias(const ControllerConfig& config, Workspace& ws, ContactVector& lambda) {
-  constexpr int kMaxProximalPasses = 40;
+  constexpr int kMaxProximalPasses = 8;
+  constexpr double kBiasShare = kDelassusRegularisation / (1.0 + kDelassusRegularisation);  // eps D from G_r
   const ContactVector eta = ws.eta;  // fixed capacity: no allocation
   PgsResult pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, lambda, &ws.pgs_scratch);
-  for (int pass = 0; pass < kMaxProximalPasses; ++pass) {
-    double moved = 0.0;
+  for (int pass = 0; pass < kMaxProximalPasses && pgs.iterations < config.pgs_max_iterations; ++pass) {
+    double worst = 0.0;  // the most violated unregularised row: (G lambda)_k - eta_k
     for (Eigen::Index k = 0; k < eta.size(); ++k) {
-      const double bias = kDelassusRegularisation / (1.0 + kDelassusRegularisation) * ws.G(k, k) * lambda[k];
-      moved = std::max(moved, std::abs(eta[k] + bias - ws.eta[k]));
-      ws.eta[k] = eta[k] + bias;
+      const double w = ws.G.row(k).dot(lambda) - kBiasShare * ws.G(k, k) * lambda[k] - eta[k];
+      worst = std::min(worst, w);
     }
-    if (!(moved > 0.1 * config.pgs_tolerance)) break;
-    const PgsResult again =
-        solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, lambda, &ws.pgs_scratch);
+    if (!(worst < -config.pgs_tolerance)) break;
+    for (Eigen::Index k = 0; k < eta.size(); ++k) ws.eta[k] = eta[k] + kBiasShare * ws.G(k, k) * lambda[k];
+    const PgsResult again = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations - pgs.iterations,
+                                        config.pgs_tolerance, lambda, &ws.pgs_scratch);
     pgs.iterations += again.iterations;
     pgs.converged = again.converged;
     pgs.residual = again.residual;

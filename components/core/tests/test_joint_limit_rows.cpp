@@ -97,6 +97,18 @@ TEST(JointLimitRows, ALimitAndAnObstacleInConflictAreResolvedTogether) {
   EXPECT_GT(new_way, old_way + 2e-3) << "clamped after the LCP: " << old_way << " m, as a row: " << new_way << " m";
   EXPECT_GT(new_way, -1e-4);
 
+  // The passes that take the regularisation's bias out share the solve's sweep budget: a capped solve stays
+  // capped (each of the two LCPs of a cycle).
+  {
+    ControllerConfig capped = config;
+    capped.pgs_max_iterations = 3;
+    Workspace capped_ws(limited);
+    StepOutput capped_output;
+    step(limited, capped, capped_ws, input, capped_output);
+    EXPECT_LE(capped_output.pgs.iterations, 3);
+    EXPECT_LE(capped_output.safety_pgs.iterations, 3);
+  }
+
   // Over many cycles the arm keeps both: the limit throughout, and the clearance once recovered.
   double settled = std::numeric_limits<double>::infinity();
   for (int cycle = 0; cycle < 300; ++cycle) {
