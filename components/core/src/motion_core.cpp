@@ -481,8 +481,8 @@ PgsResult solveWithoutRegularisationBias(const ControllerConfig& config, Workspa
     }
     if (!(worst < -config.pgs_tolerance)) break;
     for (Eigen::Index k = 0; k < eta.size(); ++k) ws.eta[k] = eta[k] + kBiasShare * ws.G(k, k) * lambda[k];
-    const PgsResult again = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations - pgs.iterations,
-                                        config.pgs_tolerance, lambda, &ws.pgs_scratch);
+    const PgsResult again = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations - pgs.iterations, config.pgs_tolerance,
+                                        lambda, &ws.pgs_scratch);
     pgs.iterations += again.iterations;
     pgs.converged = again.converged;
     pgs.residual = again.residual;
@@ -541,8 +541,8 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
     const int j = ws.limit_joint[static_cast<std::size_t>(r)];
     const double side = ws.limit_side[static_cast<std::size_t>(r)];
     ws.J_N(contacts + r, j) = side;  // d/dt (q - q_min) = qd; d/dt (q_max - q) = -qd
-    ws.row_violation[contacts + r] = side > 0.0 ? q[j] - limitOf(model, j).position_min
-                                                : limitOf(model, j).position_max - q[j];
+    ws.row_violation[contacts + r] =
+        side > 0.0 ? q[j] - limitOf(model, j).position_min : limitOf(model, j).position_max - q[j];
   }
   // W^-1 J_N^T, chain block by chain block (W is block diagonal).
   ws.Winv_JNt.resize(N, s);
@@ -903,8 +903,8 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   // 4. The command gate: a command that is not finite or breaks a limit is never returned.
   CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
   if (problem == CommandProblem::kNone && constrained && metric_ok) {
-    problem = contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count + ws.limit_row_count,
-                                  output.qd_command);
+    problem =
+        contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count + ws.limit_row_count, output.qd_command);
   }
   if (problem != CommandProblem::kNone) {
     status = worse(status, commandStatus(problem));
