@@ -445,80 +445,10 @@ void addContactRow(const SceneModel& model, Workspace& ws, int row, int body, co
   for (int i = 0; i < chain.dof(); ++i) ws.J_N(row, chain.dof_offset + i) += sign * normal.dot(Jv.col(i));
 }
 
-const JointModel& limitOf(const SceneModel& model, int scene_joint) {
-  for (const ChainModel& chain : model.chains) {
-    if (scene_joint < chain.dof_offset + chain.dof()) {
-      return chain.joints[static_cast<std::size_t>(scene_joint - chain.dof_offset)];
-    }
-  }
-  return model.chains.back().joints.back();
-}
-
-int chainOfJoint(const SceneModel& model, int scene_joint) {
-  for (std::size_t c = 0; c < model.chains.size(); ++c) {
-    if (scene_joint < model.chains[c].dof_offset + model.chains[c].dof()) return static_cast<int>(c);
-  }
-  return static_cast<int>(model.chains.size()) - 1;
-}
-
-/// The LCP on the regularised Delassus matrix G_r = G + eps D (D = diag G), without the regularisation's bias:
-/// G_r alone satisfies G lambda >= eta only up to eps D lambda (millimetres at a hard push), so the solve is
-/// repeated with eta + eps D lambda of the previous pass (the proximal-point iteration, warm started), whose
-/// fixed point solves the unregularised LCP, until every row holds unregularised (G lambda >= eta to the PGS
-/// tolerance). The passes share one budget of pgs_max_iterations sweeps: a cycle never costs more than one
-/// capped solve (measured before the budget: redundant OctoMap contacts let lambda drift along G's null space
-/// and 40 passes took 6 ms in one cycle). G_r keeps every pass well posed when a manifold makes G singular.
-PgsResult solveWithoutRegularisationBias(const ControllerConfig& config, Workspace& ws, ContactVector& lambda) {
-  constexpr int kMaxProximalPasses = 8;
-  constexpr double kBiasShare = kDelassusRegularisation / (1.0 + kDelassusRegularisation);  // eps D from G_r
-  const ContactVector eta = ws.eta;  // fixed capacity: no allocation
-  PgsResult pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, lambda, &ws.pgs_scratch);
-  for (int pass = 0; pass < kMaxProximalPasses && pgs.iterations < config.pgs_max_iterations; ++pass) {
-    double worst = 0.0;  // the most violated unregularised row: (G lambda)_k - eta_k
-    for (Eigen::Index k = 0; k < eta.size(); ++k) {
-      const double w = ws.G.row(k).dot(lambda) - kBiasShare * ws.G(k, k) * lambda[k] - eta[k];
-      worst = std::min(worst, w);
-    }
-    if (!(worst < -config.pgs_tolerance)) break;
-    for (Eigen::Index k = 0; k < eta.size(); ++k) ws.eta[k] = eta[k] + kBiasShare * ws.G(k, k) * lambda[k];
-    const PgsResult again = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations - pgs.iterations, config.pgs_tolerance,
-                                        lambda, &ws.pgs_scratch);
-    pgs.iterations += again.iterations;
-    pgs.converged = again.converged;
-    pgs.residual = again.residual;
-  }
-  ws.eta = eta;
-  return pgs;
-}
-
-/// The joint-limit rows of the constrained dynamics: every joint that could reach a position limit within one
-/// horizon at its scaled velocity limit gets a unilateral row on its nearer limit, C = the gap to it, with the
-/// contacts' Baumgarte law (J qd >= -beta C / T). Solved with the contacts, a limit then never undoes a collision
-/// correction: the LCP finds the correction that respects both.
-void collectLimitRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws, const SceneVector& q) {
-  ws.limit_row_count = 0;
-  for (const ChainModel& chain : model.chains) {
-    for (int i = 0; i < chain.dof(); ++i) {
-      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
-      if (!std::isfinite(joint.position_min) || !std::isfinite(joint.position_max)) continue;  // continuous
-      const int j = chain.dof_offset + i;
-      const double reach = joint.velocity_max * config.velocity_scaling * config.horizon;
-      const double below = q[j] - joint.position_min;
-      const double above = joint.position_max - q[j];
-      if (std::min(below, above) > reach) continue;
-      const auto row = static_cast<std::size_t>(ws.limit_row_count++);
-      ws.limit_joint[row] = j;
-      ws.limit_side[row] = below <= above ? 1.0 : -1.0;
-    }
-  }
-}
-
-/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates, over the contacts and the joint-limit
-/// rows. Writes q(X+) into q_predicted.
+/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates. Writes q(X+) into q_predicted.
 PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
                                    const SceneVector& q, const SceneVector& qd_desired, StepOutput& output) {
-  const int contacts = ws.contact_count;
-  const int s = contacts + ws.limit_row_count;
+  const int s = ws.contact_count;
   const int N = model.total_dof;
   const double T = config.horizon;
   output.q_predicted = q + T * qd_desired;
@@ -531,18 +461,11 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   PointJacobian Jv(3, kMaxJointsPerChain);
   ws.J_N.setZero(s, N);
   ws.row_violation.resize(s);
-  for (int k = 0; k < contacts; ++k) {
+  for (int k = 0; k < s; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     addContactRow(model, ws, k, contact.body_a, contact.p_SoA_S, contact.normal_S, 1.0, Jv);
     if (contact.body_b >= 0) addContactRow(model, ws, k, contact.body_b, contact.p_SoB_S, contact.normal_S, -1.0, Jv);
     ws.row_violation[k] = contact.distance - contact.clearance;
-  }
-  for (int r = 0; r < ws.limit_row_count; ++r) {
-    const int j = ws.limit_joint[static_cast<std::size_t>(r)];
-    const double side = ws.limit_side[static_cast<std::size_t>(r)];
-    ws.J_N(contacts + r, j) = side;  // d/dt (q - q_min) = qd; d/dt (q_max - q) = -qd
-    ws.row_violation[contacts + r] =
-        side > 0.0 ? q[j] - limitOf(model, j).position_min : limitOf(model, j).position_max - q[j];
   }
   // W^-1 J_N^T, chain block by chain block (W is block diagonal).
   ws.Winv_JNt.resize(N, s);
@@ -559,8 +482,8 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   ws.G.resize(s, s);
   ws.G.noalias() = ws.J_N * ws.Winv_JNt;
   // Contacts of one manifold are redundant (G is singular there) and PGS then crawls; a relative diagonal
-  // regularisation (constraint force mixing) makes the solution unique; solveWithoutRegularisationBias takes
-  // its bias back out.
+  // regularisation (constraint force mixing) makes the solution unique at a cost of 1e-3 of each multiplier's
+  // own effect.
   for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + kDelassusRegularisation;
   // eta of eq. (4): (-beta C / T - J_N V) / T, with C = d - rho_0 measured now and V the CLIK velocity.
   ws.eta.resize(s);
@@ -568,20 +491,14 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   const ContactVector JN_V = ws.J_N * qd_desired;
   for (int k = 0; k < s; ++k) {
     ws.eta[k] = (-config.baumgarte_beta * ws.row_violation[k] / T - JN_V[k]) / T;
-    ws.lambda[k] = 0.0;  // a limit row starts cold; a contact from its pair's last multiplier
-    if (k < contacts && ws.contacts[static_cast<std::size_t>(k)].pair >= 0) {
+    ws.lambda[k] = 0.0;  // a contact of a pair starts from its pair's last multiplier
+    if (ws.contacts[static_cast<std::size_t>(k)].pair >= 0) {
       ws.lambda[k] = ws.lambda_by_pair[warmStartSlot(ws.contacts[static_cast<std::size_t>(k)])];
     }
   }
-  pgs = solveWithoutRegularisationBias(config, ws, ws.lambda);
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda, &ws.pgs_scratch);
   std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
-  for (int r = 0; r < ws.limit_row_count; ++r) {
-    if (ws.lambda[contacts + r] > 0.0) {
-      output.chains[static_cast<std::size_t>(chainOfJoint(model, ws.limit_joint[static_cast<std::size_t>(r)]))]
-          .constraints_active = true;
-    }
-  }
-  for (int k = 0; k < contacts; ++k) {
+  for (int k = 0; k < s; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     if (contact.pair >= 0) ws.lambda_by_pair[warmStartSlot(contact)] = ws.lambda[k];
     if (ws.lambda[k] > 0.0) {
@@ -643,7 +560,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
                          const SceneVector& q, StepOutput& output) {
   PgsResult pgs;
   pgs.converged = true;
-  const int s = ws.contact_count + ws.limit_row_count;
+  const int s = ws.contact_count;
   if (s == 0) return pgs;
   const ContactVector JN_qd = ws.J_N * output.qd_command;
   ws.mu.resize(s);
@@ -654,7 +571,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
     ws.mu[k] = 0.0;
   }
   if (!needed) return pgs;
-  pgs = solveWithoutRegularisationBias(config, ws, ws.mu);
+  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu, &ws.pgs_scratch);
   output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
   for (const ChainModel& chain : model.chains) {
     limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + chain.dof_offset);
@@ -874,8 +791,7 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   const CollisionScan scan = scanContacts(model, config, ws, input.dynamic_obstacles, 0.0, output);
   if (scan.penetration) status = worse(status, StepStatus::kPenetration);
   if (scan.overflow) status = worse(status, StepStatus::kContactOverflow);
-  collectLimitRows(model, config, ws, q);
-  const bool constrained = ws.contact_count + ws.limit_row_count > 0;
+  const bool constrained = ws.contact_count > 0;
   bool metric_ok = true;
   if (constrained) {
     for (std::size_t c = 0; c < model.chains.size(); ++c)
@@ -903,8 +819,7 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   // 4. The command gate: a command that is not finite or breaks a limit is never returned.
   CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
   if (problem == CommandProblem::kNone && constrained && metric_ok) {
-    problem =
-        contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count + ws.limit_row_count, output.qd_command);
+    problem = contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count, output.qd_command);
   }
   if (problem != CommandProblem::kNone) {
     status = worse(status, commandStatus(problem));

@@ -4,9 +4,9 @@
 // Not gated: the acceleration limits. Measured on Table I: the safety projection asks more than them near a
 // contact, and refusing those commands (decelerating instead, joint by joint) let the arm drift into the box
 // (15 mm clearance: minimum distance 0, tool error 371 mm). Bounding the projection's acceleration belongs in
-// its LCP; until then the projection's command is sent. A command that fails is not sent: the robot decelerates from the last
-// command that passed, at the acceleration limits, never jumping and never to an invented position.
-// Joint positions in rad (m for prismatic joints), velocities in rad/s, accelerations in rad/s^2.
+// its LCP; until then the projection's command is sent. A command that fails is not sent: the robot decelerates from
+// the last command that passed, at the acceleration limits, never jumping and never to an invented position. Joint
+// positions in rad (m for prismatic joints), velocities in rad/s, accelerations in rad/s^2.
 
 #include <cstdint>
 
@@ -18,9 +18,9 @@ namespace cdik::core {
 
 enum class CommandProblem : std::uint8_t {
   kNone = 0,
-  kNotFinite,      ///< a position, velocity or acceleration of the command is NaN or infinite
-  kOutsideLimits,  ///< a position outside [position_min, position_max] or |velocity| over velocity_max * scaling
-  kClosesAContact,    ///< J_N qd_command < -beta C / T on a collected contact (eq. 2 on the command)
+  kNotFinite,       ///< a position, velocity or acceleration of the command is NaN or infinite
+  kOutsideLimits,   ///< a position outside [position_min, position_max] or |velocity| over velocity_max * scaling
+  kClosesAContact,  ///< J_N qd_command < -beta C / T on a collected contact (eq. 2 on the command)
 };
 
 const char* toString(CommandProblem problem);
@@ -35,7 +35,8 @@ CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& c
 /// projection's LCP, in velocity units, solves to).
 /// kClosesAContact when a row fails.
 CommandProblem contactBoundProblem(const ControllerConfig& config, const ContactJacobian& J_N,
-                                   const ContactVector& row_violation, int rows, const SceneVector& qd_command) noexcept;
+                                   const ContactVector& row_violation, int rows,
+                                   const SceneVector& qd_command) noexcept;
 
 /// The command one cycle (dt, s) on from the last good one (q_last, qd_last): every joint's speed reduced toward
 /// rest by at most acceleration_max * acceleration_scaling * dt, q_command = q_last + dt qd_command within the

@@ -10,8 +10,8 @@ inline constexpr int kMaxChains = 4;           ///< serial chains in one scene (
 inline constexpr int kMaxJointsPerChain = 12;  ///< actuated joints of one chain
 inline constexpr int kMaxDof = 24;             ///< actuated joints of the whole scene
 inline constexpr int kMaxContacts = 96;        ///< contacts (pairs within clearance + margin) in one cycle
-/// Rows of the constrained dynamics: the contacts, then at most one joint-limit row per joint.
-inline constexpr int kMaxConstraintRows = kMaxContacts + kMaxDof;
+/// Rows of the constrained dynamics: the contacts.
+inline constexpr int kMaxConstraintRows = kMaxContacts;
 
 /// Joint-space vector of the whole scene (all chains stacked in chain order): rad or m per joint.
 using SceneVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;
@@ -27,8 +27,7 @@ using ContactJacobian =
 /// N x s matrix (W^-1 J_N^T).
 using SceneByContact = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDof, kMaxConstraintRows>;
 /// s x s Delassus matrix.
-using DelassusMatrix =
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintRows, kMaxConstraintRows>;
+using DelassusMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraintRows, kMaxConstraintRows>;
 /// s-vector over the constraint rows.
 using ContactVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraintRows, 1>;
 

@@ -40,7 +40,7 @@ enum class StepStatus : std::uint8_t {
   /// The command gate (command_gate.hpp) refused the computed command; the robot decelerates from the last good one.
   kCommandNotFinite,      ///< ... because it was not finite
   kCommandOutsideLimits,  ///< ... because it broke a joint position or velocity limit
-  kCommandClosesContact,     ///< ... because it closed a contact faster than eq. (2) allows
+  kCommandClosesContact,  ///< ... because it closed a contact faster than eq. (2) allows
 };
 
 const char* toString(StepStatus status);
@@ -135,12 +135,7 @@ class Workspace {
   std::vector<double> lambda_by_pair;  ///< warm start of PGS, by pair and manifold slot
   std::array<Contact, kMaxContacts> contacts;
   int contact_count = 0;
-  /// Joint-limit rows of the constrained dynamics (after the contact rows): the scene joint and the side
-  /// (+1: the lower limit, -1: the upper), for the joints within one horizon's travel of a limit.
-  std::array<int, kMaxDof> limit_joint{};
-  std::array<double, kMaxDof> limit_side{};
-  int limit_row_count = 0;
-  ContactVector row_violation;  ///< C - rho_0 of every row (a limit row: the gap to the limit), m or rad
+  ContactVector row_violation;  ///< C - rho_0 of every contact row, m
   ContactJacobian J_N;
   SceneByContact Winv_JNt;
   DelassusMatrix G;
