@@ -21,7 +21,7 @@ using ChainVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJointsPerCha
 using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxJointsPerChain>;
 /// n x n matrix of one chain (inertia, metric).
 using ChainMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxJointsPerChain, kMaxJointsPerChain>;
-/// s x N constraint Jacobian (contact rows, then joint-limit rows, over the scene's joints).
+/// s x N constraint Jacobian (contact rows over the scene's joints).
 using ContactJacobian =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor, kMaxConstraintRows, kMaxDof>;
 /// N x s matrix (W^-1 J_N^T).
