@@ -49,7 +49,8 @@ CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& c
 }
 
 CommandProblem contactBoundProblem(const ControllerConfig& config, const ContactJacobian& J_N,
-                                   const ContactVector& row_violation, int rows, const SceneVector& qd_command) noexcept {
+                                   const ContactVector& row_violation, int rows,
+                                   const SceneVector& qd_command) noexcept {
   const double tolerance = config.pgs_tolerance;  // m/s: the safety projection's LCP is in velocity units
   for (int k = 0; k < rows; ++k) {
     const double bound = -config.baumgarte_beta * row_violation[k] / config.horizon;
