@@ -186,10 +186,11 @@ TEST(ObstacleIngestor, MapsSwapUnderARunningLoop) {
   EXPECT_GE(swaps.load(), 20) << "most accepted maps reach the loop";
   EXPECT_EQ(last_sequence.load(), status.accepted) << "the newest map is the one in use";
   EXPECT_FALSE(sequence_went_back.load());
-  EXPECT_EQ(overruns.load(), 0);
 #ifndef CDIK_UNDER_SANITIZER
-  // Two atomic exchanges; the margin is for preemption. Not under a sanitizer: its instrumentation on a loaded
-  // 2-core host made one acquire 2 ms (the fresh clone's ASan run), which says nothing about the code.
+  // No cycle over the period, and two atomic exchanges per acquire (the margin is for preemption). Not under a
+  // sanitizer: its instrumentation on a loaded 2-core host made one acquire 2 ms, and one cycle of 264 overrun
+  // the 8 ms period (fresh-clone ASan runs), which says nothing about the code; the plain build keeps both.
+  EXPECT_EQ(overruns.load(), 0);
   EXPECT_LT(worst_acquire_us.load(), 500.0);
 #endif
   std::printf("worst acquire %.1f us over %ld cycles\n", worst_acquire_us.load(), cycles.load());
