@@ -32,6 +32,7 @@ add_library(cdik_ros_dds SHARED
   src/participant.cpp
   src/qos.cpp
   src/raw_payload.cpp
+  src/sedp_heartbeat_repeater.cpp
   src/unicast_udp_transport.cpp
   ${cdik_ros_dds_type_hashes_cpp})
 add_library(cdik::ros_dds ALIAS cdik_ros_dds)

@@ -53,6 +53,10 @@ foreach(distro IN ITEMS humble jazzy)
     list(APPEND cdik_ros2_cases
       "fresh_clients.${distro}-${rmw}|${cli}::test_every_fresh_client_gets_a_reply[${distro}-${rmw}]||node")
     list(APPEND cdik_cli_timeouts "fresh_clients.${distro}-${rmw}|240")  # 20 x 8 s at worst
+    # 12 `ros2 param get` with ROS 2's default spin from new processes, all finding the node (measured 15-20 s).
+    list(APPEND cdik_ros2_cases
+      "default_spin.${distro}-${rmw}|${cli}::test_fresh_cli_finds_the_node_with_the_default_spin[${distro}-${rmw}]||node")
+    list(APPEND cdik_cli_timeouts "default_spin.${distro}-${rmw}|120")
   endforeach()
 endforeach()
 # The crash demonstration skips (exit 77) unless CDIK_ROS2_CRASH_DEMO=1 is in ctest's environment.

@@ -42,7 +42,7 @@ COMBOS = [(distro, rmw) for distro in ros2.DISTROS for rmw in ros2.RMWS]
 SHORT = {"rmw_fastrtps_cpp": "fastrtps", "rmw_cyclonedds_cpp": "cyclonedds"}
 IDS = [f"{d}-{SHORT[r]}" for d, r in COMBOS]
 # Domains of their own (the harness uses 60-89): cases run without a namespace (plain pytest) stay apart too.
-DOMAIN_CLI, DOMAIN_BESIDE, DOMAIN_CRASH, DOMAIN_ACROSS, DOMAIN_DEFAULTS = 100, 110, 111, 112, 120
+DOMAIN_CLI, DOMAIN_BESIDE, DOMAIN_CRASH, DOMAIN_ACROSS, DOMAIN_DEFAULTS, DOMAIN_SPIN = 100, 110, 111, 112, 120, 124
 
 # --spin-time of the graph verbs, by attempt. Measured time for a new rclpy node to see /cdik in its graph (8 runs
 # each, with the graph writer's 100 ms heartbeats): Humble rmw_cyclonedds 0.06-1.04 s (a plain rclpy node on Humble's
@@ -439,6 +439,31 @@ def test_every_fresh_client_gets_a_reply(distro, rmw, tmp_path):
             assert node.child.poll() is None, node_state(node)
             print(f"  {outcomes[-1]} after {time.monotonic() - started:.1f} s")
         assert outcomes.count("ok") == len(outcomes), f"{distro}/{rmw}: {outcomes}\n{node.output()[-3000:]}"
+
+
+@pytest.mark.parametrize("distro,rmw", COMBOS, ids=IDS)
+def test_fresh_cli_finds_the_node_with_the_default_spin(distro, rmw, tmp_path):
+    # `ros2 param get /cdik clearance` from a new process with ROS 2's default spin (0.5 s, no --spin-time), 12
+    # times: every one must find the node and read the value, no retry. Before cdik repeated its first SEDP
+    # heartbeats to each new peer (ros_dds/src/sedp_heartbeat_repeater.hpp), Humble's rmw_cyclonedds said "Node not
+    # found" in 4 of 15 such runs (a dropped heartbeat, then Fast DDS 2.9's 1 s heartbeat period): 12 in a row
+    # passed about 1 run in 50. After: 20 of 20 on each distro x RMW.
+    build = ros2.require_ros2(distro)
+    ros2.require_cdik("cdik_node")
+    domain = DOMAIN_SPIN + COMBOS.index((distro, rmw))
+    with DefaultCdikNode(domain, tmp_path / "cdik", "startup: {first_pose_wait: 0.0}\n") as node, \
+            ros2.Ros2Env(build, rmw, domain, tmp_path / "ros") as env:
+        ros2.wait_for_output(node.child, r"loop running", 15)
+        outcomes = []
+        for _ in range(12):
+            started = time.monotonic()
+            done = env.ros2(["param", "get", "/cdik", "clearance"], timeout=15)
+            found = re.search(r"Double value is: 0\.01\b", done.stdout) is not None
+            outcomes.append("ok" if found else "node not found" if "Node not found" in done.stdout + done.stderr
+                            else f"rc {done.returncode}: {(done.stdout + done.stderr).strip()[:120]}")
+            assert node.child.poll() is None, node_state(node)
+            print(f"  {outcomes[-1]} after {time.monotonic() - started:.1f} s")
+        assert outcomes.count("ok") == len(outcomes), f"{distro}/{rmw}: {outcomes}"
 
 
 # ------------------------------------------------------------------------ point 0: a Jazzy Fast DDS 2.14 peer

@@ -1,12 +1,48 @@
 #include "unicast_udp_transport.hpp"
 
+#include <fastdds/rtps/network/SenderResource.h>
+#include <fastdds/rtps/common/LocatorList.hpp>
+
 #include <utility>
+#include <vector>
 
 namespace cdik::ros_dds::detail {
 
 namespace rtps = eprosima::fastdds::rtps;
 using eprosima::fastrtps::rtps::LocatorSelector;
 using eprosima::fastrtps::rtps::LocatorSelectorEntry;
+using eprosima::fastrtps::rtps::SenderResource;
+
+namespace {
+
+/// The send function of a SenderResource is protected; a pointer to it named through a derived class is the
+/// standard way to reach it without changing Fast DDS.
+struct SendFunctionAccess : SenderResource {
+  using Function = decltype(SendFunctionAccess::send_lambda_);
+  static Function& of(SenderResource& resource) { return resource.*(&SendFunctionAccess::send_lambda_); }
+};
+
+/// Fast DDS's send of one UDPv4 sender resource, then the repeater's look at what was sent.
+struct RepeatingSend {
+  SendFunctionAccess::Function inner;
+  std::shared_ptr<SedpHeartbeatRepeater> repeater;
+
+  bool operator()(const eprosima::fastrtps::rtps::octet* data, uint32_t size,
+                  eprosima::fastrtps::rtps::LocatorsIterator* begin, eprosima::fastrtps::rtps::LocatorsIterator* end,
+                  const std::chrono::steady_clock::time_point& deadline) const {
+    if (!repeater->observe(data, size)) return inner(data, size, begin, end, deadline);
+    // Only here (a new peer's first SEDP heartbeat) are the destinations copied: the iterators are single-pass.
+    std::vector<eprosima::fastrtps::rtps::Locator_t> destinations;
+    for (eprosima::fastrtps::rtps::LocatorsIterator& it = *begin; it != *end; ++it) destinations.push_back(*it);
+    eprosima::fastrtps::rtps::Locators first(destinations.cbegin());
+    eprosima::fastrtps::rtps::Locators last(destinations.cend());
+    const bool sent = inner(data, size, &first, &last, deadline);
+    repeater->schedule(data, size, destinations);
+    return sent;
+  }
+};
+
+}  // namespace
 
 UnicastUdpv4Transport::UnicastUdpv4Transport(std::unique_ptr<rtps::TransportInterface> udp)
     : rtps::TransportInterface(udp->kind()), udp_(std::move(udp)) {}
@@ -59,7 +95,14 @@ bool UnicastUdpv4Transport::transform_remote_locator(const Locator& remote_locat
   return udp_->transform_remote_locator(remote_locator, result_locator);
 }
 bool UnicastUdpv4Transport::OpenOutputChannel(rtps::SendResourceList& sender_resource_list, const Locator& locator) {
-  return udp_->OpenOutputChannel(sender_resource_list, locator);
+  const bool opened = udp_->OpenOutputChannel(sender_resource_list, locator);
+  for (auto& resource : sender_resource_list) {
+    if (!resource || resource->kind() != kind()) continue;
+    auto& send = SendFunctionAccess::of(*resource);
+    if (!send || send.target<RepeatingSend>() != nullptr) continue;  // none, or wrapped by an earlier call
+    send = RepeatingSend{std::move(send), repeater_};
+  }
+  return opened;
 }
 bool UnicastUdpv4Transport::OpenInputChannel(const Locator& locator, rtps::TransportReceiverInterface* receiver,
                                              uint32_t max_message_size) {

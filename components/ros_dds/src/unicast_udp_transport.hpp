@@ -9,9 +9,12 @@
 
 #include <memory>
 
+#include "sedp_heartbeat_repeater.hpp"
+
 namespace cdik::ros_dds::detail {
 
-/// Fast DDS's own UDPv4 transport with one change, the locator selection. Why: Fast DDS 2.9.1 (built with
+/// Fast DDS's own UDPv4 transport with two changes: the locator selection, and the first SEDP heartbeats to each
+/// new peer sent again (SedpHeartbeatRepeater says why). The selection: Why: Fast DDS 2.9.1 (built with
 /// statistics, as Debian's is) asserts `it != collection_.end()` (OutputTrafficManager.hpp:87) when it sends to a
 /// locator for which it never opened an output channel. It opens channels only for the SELECTED locators of a
 /// matched reader, and its UDP selection picks a multicast locator that two readers share in place of their unicast
@@ -37,6 +40,7 @@ class UnicastUdpv4Transport final : public eprosima::fastdds::rtps::TransportInt
   bool is_locator_allowed(const Locator& locator) const override;
   Locator RemoteToMainLocal(const Locator& remote) const override;
   bool transform_remote_locator(const Locator& remote_locator, Locator& result_locator) const override;
+  /// Fast DDS's, then every UDPv4 sender resource of the list hands its datagrams to the heartbeat repeater.
   bool OpenOutputChannel(eprosima::fastdds::rtps::SendResourceList& sender_resource_list,
                          const Locator& locator) override;
   bool OpenInputChannel(const Locator& locator, eprosima::fastdds::rtps::TransportReceiverInterface* receiver,
@@ -63,6 +67,7 @@ class UnicastUdpv4Transport final : public eprosima::fastdds::rtps::TransportInt
 
  private:
   std::unique_ptr<eprosima::fastdds::rtps::TransportInterface> udp_;
+  std::shared_ptr<SedpHeartbeatRepeater> repeater_ = std::make_shared<SedpHeartbeatRepeater>();
 };
 
 /// A UDPv4 descriptor (every setting of the one it is made from) whose transport is a UnicastUdpv4Transport. It is

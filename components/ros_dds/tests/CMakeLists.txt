@@ -1,7 +1,8 @@
-# cdik_ros_dds tests: names, GUIDs, the graph layouts, the service payload layouts and the UDP locator selection in
-# one process; the type hashes against ROS 2 Jazzy's own (../shared, skipped when absent).
+# cdik_ros_dds tests: names, GUIDs, the graph layouts, the service payload layouts, the UDP locator selection and
+# the SEDP heartbeat repeats in one process; the type hashes against ROS 2 Jazzy's own (../shared, skipped when absent).
 cdik_add_gtest(cdik_ros_dds_tests
   SOURCES test_names.cpp test_raw_payload.cpp test_node_graph.cpp test_unicast_udp_transport.cpp
+    test_sedp_heartbeat_repeater.cpp
   LIBS cdik_ros_dds
   LABELS ros_dds)
 

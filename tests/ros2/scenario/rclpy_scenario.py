@@ -53,7 +53,6 @@ CLI_AT = 1.0           # `ros2 param set /cdik clearance 0.02` starts (it needs 
 CLIENT_AT = 9.0        # the rclpy parameter client sets 0.015, at the earliest; and not before the CLI's change
 CLIENT_AFTER_CLI_S = 2.0   # has had this long (its settling window SETTLE_S + 1 s): CI once saw the CLI take 8 s
 CLIENT_LATEST = PLAY_S - 2.5   # the last window (settling + 1 s of statuses at 0.015) must fit in the play
-CLI_SPIN = "1.5"       # s: --spin-time of the CLI's graph lookups (over Fast DDS 2.9's 1 s SEDP heartbeat period)
 CLI_VALUE, CLIENT_VALUE = 0.020, 0.015
 PERIOD_S = 1.0 / 125.0
 DEADLINE_S = 0.012     # one period + cdik's deadline allowance (qos/README.md)
@@ -177,16 +176,13 @@ def run_scenario(directory, build, rmw, domain, node_host=None, peer_host=None, 
         play_start = time.monotonic()
         cli = {}
 
-        # A new `ros2` process does not always see /cdik's node name within its default spin (0.5 s): "Node not
-        # found" (README "Real ROS 2": a fresh rmw_cyclonedds participant drops Fast DDS 2.9's first SEDP
-        # heartbeat and learns cdik's endpoints at the next, up to 1 s later; measured 9-10 of 15 found with the
-        # default spin). The scenario spins 1.5 s (CLI_SPIN), as the README tells users, retries up to three
-        # times, and reports how many it took.
+        # The CLI as a user types it: ROS 2's default spin (0.5 s). Until cdik repeated its first SEDP heartbeats
+        # to each new peer (README "Real ROS 2"), a fresh rmw_cyclonedds process said "Node not found" in 4 of 15
+        # such lookups; a host stall can still make one miss, so up to three attempts, and the count is reported.
         def set_by_cli():
             cli["started_monotonic"] = time.monotonic()
             for attempt in range(1, 4):
-                done = run.ros2_cli(["param", "set", "--no-daemon", "--spin-time", CLI_SPIN, "/cdik", "clearance",
-                                     str(CLI_VALUE)])
+                done = run.ros2_cli(["param", "set", "--no-daemon", "/cdik", "clearance", str(CLI_VALUE)])
                 if done.returncode == 0 or "Node not found" not in done.stdout + done.stderr:
                     break
             cli.update(returned_monotonic=time.monotonic(), returncode=done.returncode, stdout=done.stdout,
@@ -215,7 +211,7 @@ def run_scenario(directory, build, rmw, domain, node_host=None, peer_host=None, 
         result["cli_set"] = cli
         # The value the loop uses now, read back by the CLI.
         for attempt in range(1, 4):
-            got = run.ros2_cli(["param", "get", "--no-daemon", "--spin-time", CLI_SPIN, "/cdik", "clearance"])
+            got = run.ros2_cli(["param", "get", "--no-daemon", "/cdik", "clearance"])
             if got.returncode == 0 or "Node not found" not in got.stdout + got.stderr:
                 break
         result["cli_get"] = {"returncode": got.returncode, "stdout": got.stdout, "stderr": got.stderr}
