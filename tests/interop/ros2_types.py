@@ -281,6 +281,10 @@ class ChainStatus(IdlStruct, typename="cdik_msgs::msg::dds_::ChainStatus_"):
     target_valid: bool = False
     position_error_m: float64 = 0.0
     orientation_error_rad: float64 = 0.0
+    condition: str = ""
+    blocking_pair: str = ""
+    beyond_reach_m: float64 = 0.0
+    condition_episodes: uint32 = 0
 
 
 STATUS_STATES = {0: "STARTING", 1: "TRACKING", 2: "HOLDING", 3: "FAULT", 4: "STOPPED"}

@@ -1,6 +1,8 @@
 #include "cdik/core/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 namespace cdik::core {
 
@@ -21,6 +23,41 @@ void forwardKinematics(const ChainModel& chain, const double* q, ChainKinematics
     kinematics.X_SL[static_cast<std::size_t>(i) + 1] = X_SJ * X_JL;
   }
   kinematics.X_ST = kinematics.X_SL[static_cast<std::size_t>(n)] * chain.X_LT;
+}
+
+ChainReach chainReach(const ChainModel& chain, int samples) {
+  ChainReach reach;
+  const int n = chain.dof();
+  if (n == 0) return reach;
+  reach.p_SoJ0_S = chain.X_SB * chain.joints[0].X_PJ.translation();
+  // Link i+1's origin is joint i's origin moved along its axis (prismatic) or not at all (revolute).
+  for (int i = 0; i < n; ++i) {
+    const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+    if (joint.type == JointType::kPrismatic) {
+      reach.bound += std::max(std::abs(joint.position_min), std::abs(joint.position_max)) * joint.axis_J.norm();
+    }
+    if (i + 1 < n) reach.bound += chain.joints[static_cast<std::size_t>(i) + 1].X_PJ.translation().norm();
+  }
+  reach.bound += chain.X_LT.translation().norm();
+  // The largest distance actually reached, from random postures (a fixed generator: the same model always gives
+  // the same figure). Joints with infinite limits are sampled over one turn.
+  std::mt19937 generator(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ChainKinematics kinematics;
+  std::array<double, kMaxJointsPerChain> q{};
+  double farthest = 0.0;
+  for (int sample = 0; sample < samples; ++sample) {
+    for (int i = 0; i < n; ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      const double low = std::isfinite(joint.position_min) ? joint.position_min : -M_PI;
+      const double high = std::isfinite(joint.position_max) ? joint.position_max : M_PI;
+      q[static_cast<std::size_t>(i)] = low + (high - low) * unit(generator);
+    }
+    forwardKinematics(chain, q.data(), kinematics);
+    farthest = std::max(farthest, (kinematics.X_ST.translation() - reach.p_SoJ0_S).norm());
+  }
+  reach.safe = samples > 0 ? ChainReach::kSafeReachFraction * farthest : reach.bound;
+  return reach;
 }
 
 void pointJacobian(const ChainModel& chain, const ChainKinematics& kinematics, int link, const Eigen::Vector3d& p_SoP_S,

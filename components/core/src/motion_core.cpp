@@ -1,5 +1,7 @@
 #include "cdik/core/motion_core.hpp"
 
+#include <Eigen/Eigenvalues>
+
 #include <fcl/narrowphase/collision.h>
 
 #include <algorithm>
@@ -391,6 +393,54 @@ void limitChainVelocity(const ChainModel& chain, double scaling, double* v) {
   }
 }
 
+/// Smallest singular value of the tool Jacobian (linear rows in m/rad, angular in rad/rad).
+double smallestSingularValue(const ChainJacobian& J) {
+  const Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> spectrum(JJt, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, spectrum.eigenvalues()(0)));
+}
+
+/// Near a singular posture (the arm stretched out, wrist axes aligned) damped least squares keeps joint speeds
+/// finite but large: a target beyond reach made the UR10e's elbow run at its 3.14 rad/s limit into the stretched
+/// posture and through it. Motion that brings the chain closer to the singularity (sigma_min of J shrinks along
+/// it) is limited to the joint speed from which kSingularBraking of the acceleration limits stops it before
+/// sigma_min reaches kSingularStop (distance estimated from sigma_min's rate of change along the motion; the
+/// fraction leaves room for the optimal controller, which follows the prediction over the horizon, not at once);
+/// motion away from it is left alone. Checked only under kSingularWatch, where that distance can matter.
+constexpr double kSingularWatch = 0.25;
+constexpr double kSingularStop = 0.04;
+constexpr double kSingularBraking = 0.25;
+
+void slowTowardsSingularity(const ChainModel& chain, const ControllerConfig& config, const ChainJacobian& J,
+                            const double* q, double* qd_desired) {
+  const double sigma = smallestSingularValue(J);
+  if (!(sigma < kSingularWatch)) return;
+  const int n = chain.dof();
+  double speed = 0.0;
+  double deceleration = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < n; ++i) {
+    speed += qd_desired[i] * qd_desired[i];
+    deceleration = std::min(deceleration, chain.joints[static_cast<std::size_t>(i)].acceleration_max);
+  }
+  speed = std::sqrt(speed);
+  deceleration *= kSingularBraking * config.acceleration_scaling;
+  if (!(speed > 0.0) || !(deceleration > 0.0)) return;
+  // sigma_min a small step (1 mrad of joint motion) along the desired velocity.
+  constexpr double kProbe = 1e-3;
+  std::array<double, kMaxJointsPerChain> q_probe{};
+  for (int i = 0; i < n; ++i) q_probe[static_cast<std::size_t>(i)] = q[i] + kProbe * qd_desired[i] / speed;
+  ChainKinematics probe;
+  forwardKinematics(chain, q_probe.data(), probe);
+  ChainJacobian J_probe;
+  toolJacobian(chain, probe, J_probe);
+  const double shrink_rate = (sigma - smallestSingularValue(J_probe)) / kProbe;  // per rad of joint motion
+  if (!(shrink_rate > 0.0)) return;
+  const double distance = std::max(0.0, sigma - kSingularStop) / shrink_rate;  // rad of joint motion left
+  const double allowed = std::sqrt(2.0 * deceleration * distance);
+  if (speed <= allowed) return;
+  for (int i = 0; i < n; ++i) qd_desired[i] *= allowed / speed;
+}
+
 /// CLIK, eq. (7): qd_d = K J^dagger phi + (I - J^dagger J) k_n (q~ - q), with damped least squares.
 void clikVelocity(const ChainModel& chain, const ControllerConfig& config, const ChainKinematics& kinematics,
                   const ChainTarget& target, const double* q, ChainJacobian& J, double* qd_desired) {
@@ -417,6 +467,7 @@ void clikVelocity(const ChainModel& chain, const ControllerConfig& config, const
   ChainVector projected(n);
   projected.noalias() = posture - J.transpose() * factor.solve(J_posture);
   for (int i = 0; i < n; ++i) qd_desired[i] = task[i] + projected[i];
+  slowTowardsSingularity(chain, config, J, q, qd_desired);
 }
 
 /// W = J_T^T D J_T + epsilon M of one chain, factorised. Returns false if not positive definite.
@@ -585,6 +636,90 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
   return pgs;
 }
 
+/// m: a tool this far short of its aim, with no progress towards it, has stalled there.
+constexpr double kAimStallDistance = 0.005;
+
+/// Step 5: whether each targeted chain follows, is blocked by a non-tool contact or was given an unreachable
+/// target (tracking_monitor.hpp). At the cycle's state: ws.kinematics and ws.J_tool are still those of q.
+void assessTracking(const SceneModel& model, const ControllerConfig& config, double dt, const StepInput& input,
+                    Workspace& ws, StepOutput& output) {
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    const ChainModel& chain = model.chains[c];
+    ChainReport& report = output.chains[c];
+    ChainTrackingState& state = ws.tracking[c];
+    if (!report.target_valid || input.hold) {
+      // Nothing to follow: no new evidence of a stall, so a condition ends after its leave time (a pose that
+      // comes a cycle late must not end an episode and start another).
+      report.condition = updateTracking(ChainTrackingEvidence{}, dt, state);
+      report.condition_episodes = state.episodes;
+      if (report.condition == TrackingCondition::kTracking) {
+        ws.stall_radius[c] = std::numeric_limits<double>::infinity();
+        ws.aim_progress_ratio[c] = 1.0;
+      }
+      continue;
+    }
+    const Eigen::Vector3d p_ST_target = input.targets[c].X_ST.translation();
+    const Eigen::Vector3d p_S_tool = ws.kinematics[c].X_ST.translation();
+    ChainTrackingEvidence evidence;
+    evidence.tool_error = (p_ST_target - p_S_tool).norm();
+    evidence.beyond_reach = std::max(0.0, (p_ST_target - ws.reach[c].p_SoJ0_S).norm() - ws.reach[c].bound);
+    // Tool speed the command makes towards a point, and the speed CLIK asks for towards it.
+    const auto progressTowards = [&](const Eigen::Vector3d& p_S_point, double& asked) {
+      const Eigen::Vector3d error = p_S_point - p_S_tool;
+      const double distance = error.norm();
+      asked = std::min(config.position_gain * distance, config.max_tool_speed);
+      if (!(distance > 0.0)) return 0.0;
+      const auto J_v = ws.J_tool[c].topRows<3>();
+      double progress = 0.0;
+      for (int i = 0; i < chain.dof(); ++i) {
+        progress += (error / distance).dot(J_v.col(i)) * output.qd_command[chain.dof_offset + i];
+      }
+      return progress;
+    };
+    evidence.command_progress = progressTowards(p_ST_target, evidence.asked_progress);
+    double asked_to_aim = 0.0;
+    const double progress_to_aim = progressTowards(ws.p_S_aim[c], asked_to_aim);
+    double holding_lambda = 0.0;
+    int holding_body = -1;
+    for (int k = 0; k < ws.contact_count; ++k) {
+      if (!(ws.lambda[k] > 0.0)) continue;
+      const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
+      for (const int body : {contact.body_a, contact.body_b}) {
+        if (body < 0) continue;
+        const CollisionBody& robot_body = ws.robot_bodies[static_cast<std::size_t>(body)];
+        if (robot_body.chain != static_cast<int>(c)) continue;
+        if (robot_body.link >= chain.dof()) {
+          evidence.tool_contact = true;
+        } else if (ws.lambda[k] > holding_lambda) {
+          holding_lambda = ws.lambda[k];
+          evidence.holding_contact = k;
+          holding_body = body;
+        }
+      }
+    }
+    report.condition = updateTracking(evidence, dt, state);
+    // Short of the aim with nothing holding the chain: as far as it goes that way (a stretched, singular or
+    // joint-limited posture, where it would otherwise oscillate); aim no farther until it tracks again.
+    const double ratio = asked_to_aim > 1e-9 ? progress_to_aim / asked_to_aim : 1.0;
+    const double smoothing = std::min(1.0, dt / TrackingThresholds::kEnterTime);
+    ws.aim_progress_ratio[c] += smoothing * (ratio - ws.aim_progress_ratio[c]);
+    const bool held = evidence.holding_contact >= 0 || evidence.tool_contact;
+    if (report.condition == TrackingCondition::kTracking) {
+      ws.stall_radius[c] = std::numeric_limits<double>::infinity();
+    } else if (!held && (ws.p_S_aim[c] - p_S_tool).norm() > kAimStallDistance &&
+               ws.aim_progress_ratio[c] < TrackingThresholds::kProgressFraction) {
+      ws.stall_radius[c] = std::min(ws.stall_radius[c], (p_S_tool - ws.reach[c].p_SoJ0_S).norm());
+    }
+    report.tool_error = evidence.tool_error;
+    report.beyond_reach = evidence.beyond_reach;
+    report.condition_episodes = state.episodes;
+    if (report.condition == TrackingCondition::kBlocked && evidence.holding_contact >= 0) {
+      report.blocking_pair = ws.contacts[static_cast<std::size_t>(evidence.holding_contact)].pair;
+      report.blocking_body = holding_body;
+    }
+  }
+}
+
 StepStatus commandStatus(CommandProblem problem) {
   switch (problem) {
     case CommandProblem::kNotFinite:
@@ -668,6 +803,10 @@ Workspace::Workspace(const SceneModel& model)
     metric[c].setZero(n, n);
     metric_factor[c].compute(ChainMatrix::Identity(n, n));
     J_tool[c].setZero(6, n);
+    reach[c] = chainReach(model.chains[c]);
+    stall_radius[c] = std::numeric_limits<double>::infinity();
+    p_S_aim[c].setZero();
+    aim_progress_ratio[c] = 1.0;
   }
   M.setZero(kMaxJointsPerChain, kMaxJointsPerChain);
   qd_desired.setZero(model.total_dof);
@@ -778,7 +917,15 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
     if (target.valid && !usable) status = worse(status, StepStatus::kInvalidInput);
     output.chains[c].target_valid = usable;
     if (!usable || input.hold) continue;  // holding: the CLIK velocity is zero, the OC brings the chain to rest
-    clikVelocity(chain, config, ws.kinematics[c], target, q.data() + chain.dof_offset, ws.J_tool[c],
+    // A target beyond the reach CLIK may aim at is followed to that sphere, not into the stretched posture.
+    ChainTarget aim = target;
+    const Eigen::Vector3d p_J0Target_S = target.X_ST.translation() - ws.reach[c].p_SoJ0_S;
+    const double aim_limit = std::min(ws.reach[c].safe, ws.stall_radius[c]);
+    if (p_J0Target_S.norm() > aim_limit) {
+      aim.X_ST.translation() = ws.reach[c].p_SoJ0_S + p_J0Target_S * (aim_limit / p_J0Target_S.norm());
+    }
+    ws.p_S_aim[c] = aim.X_ST.translation();
+    clikVelocity(chain, config, ws.kinematics[c], aim, q.data() + chain.dof_offset, ws.J_tool[c],
                  ws.qd_desired.data() + chain.dof_offset);
     limitChainVelocity(chain, config.velocity_scaling, ws.qd_desired.data() + chain.dof_offset);
   }
@@ -833,6 +980,8 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   ws.last_good_q_command = output.q_command;
   ws.last_good_qd_command = output.qd_command;
   ws.has_good_command = true;
+  // 5. Honest edges: blocked by a link other than the tool, or a target out of reach.
+  assessTracking(model, config, dt, input, ws, output);
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     ChainKinematics& kinematics = ws.kinematics[c];
     forwardKinematics(model.chains[c], output.q_command.data() + model.chains[c].dof_offset, kinematics);

@@ -220,11 +220,16 @@ TEST(RoundTrip, CdikStatus) {
   left.target_valid(true);
   left.position_error_m(0.0012);
   left.orientation_error_rad(0.004);
+  left.condition("blocked");
+  left.blocking_pair("left/forearm_link - table");
+  left.condition_episodes(2);
   cdik_msgs::msg::dds_::ChainStatus_ right;
   right.chain("right_arm");
   right.min_distance(0.75);
   right.closest_pair("right_elbow/wall");
   right.pgs_residual(0.0);
+  right.condition("out of reach");
+  right.beyond_reach_m(8.55);
   status.chains({left, right});
   status.ik_time_us(85.5);
   status.cds_time_us(210.25);
@@ -257,6 +262,11 @@ TEST(RoundTrip, CdikStatus) {
   EXPECT_EQ(decoded.chains()[0].closest_self_pair(), "left/wrist_3_link - right/wrist_3_link");
   EXPECT_TRUE(decoded.chains()[0].target_valid());
   EXPECT_FALSE(decoded.chains()[1].target_valid());
+  EXPECT_EQ(decoded.chains()[0].condition(), "blocked");
+  EXPECT_EQ(decoded.chains()[0].blocking_pair(), "left/forearm_link - table");
+  EXPECT_EQ(decoded.chains()[0].condition_episodes(), 2u);
+  EXPECT_EQ(decoded.chains()[1].condition(), "out of reach");
+  EXPECT_DOUBLE_EQ(decoded.chains()[1].beyond_reach_m(), 8.55);
   EXPECT_EQ(decoded.rejected_input_count(), 9u);
   EXPECT_EQ(decoded.hold_reason(), "no operator pose for 12 ms");
   EXPECT_EQ(decoded.parameter_change(), 3u);

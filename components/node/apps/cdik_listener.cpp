@@ -113,6 +113,12 @@ class StatusListener final : public fdds::DataReaderListener {
           closest_pair = chain.closest_pair();
         }
         if (sample.cycle_count() > 0) min_self_distance = std::min(min_self_distance, chain.min_self_distance());
+        if (!chain.condition().empty() && chain.condition() != "tracking") {
+          conditions.insert(chain.chain() + ": " + chain.condition() +
+                            (chain.blocking_pair().empty() ? "" : " (" + chain.blocking_pair() + ")"));
+        }
+        beyond_reach_max = std::max(beyond_reach_max, chain.beyond_reach_m());
+        condition_episodes_max = std::max<std::uint64_t>(condition_episodes_max, chain.condition_episodes());
         if (chain.target_valid()) {
           position_error_mm.push_back(chain.position_error_m() * 1e3);
           orientation_error_deg.push_back(chain.orientation_error_rad() * 180.0 / M_PI);
@@ -141,6 +147,12 @@ class StatusListener final : public fdds::DataReaderListener {
     }
     line.number("min_distance_m", std::isfinite(distance) ? distance : -1.0);
     line.text("closest_pair", pair);
+    std::string condition;
+    for (const auto& chain : sample.chains()) {
+      if (!condition.empty()) condition += "; ";
+      condition += chain.chain() + ": " + chain.condition();
+    }
+    line.text("conditions", condition);
     line.integer("parameter_change", static_cast<long long>(sample.parameter_change()));
     line.integer("parameter_received_cycle", static_cast<long long>(sample.parameter_received_cycle()));
     line.integer("parameter_adopted_cycle", static_cast<long long>(sample.parameter_adopted_cycle()));
@@ -174,6 +186,9 @@ class StatusListener final : public fdds::DataReaderListener {
   bool map_stale_seen = false;
   std::vector<double> map_write_to_use_ms;  ///< per new map version seen (the status may skip versions)
   std::set<std::string> hold_reasons;
+  std::set<std::string> conditions;  ///< "<chain>: <condition>[ (<blocking pair>)]" other than tracking
+  double beyond_reach_max = 0.0;
+  std::uint64_t condition_episodes_max = 0;
   double map_min_distance = INFINITY;  ///< smallest distance whose closest pair is a map voxel
   std::size_t map_nearest_count = 0;   ///< statuses whose nearest obstacle was a map voxel
 
@@ -455,6 +470,13 @@ int main(int argc, char** argv) {
       json.number("map_write_to_use_p50_ms", apps::percentile(map_latency, 0.5));
       json.number("map_write_to_use_max_ms", map_latency.empty() ? -1.0 : map_latency.back());
       json.texts("hold_reasons", std::vector<std::string>(status.hold_reasons.begin(), status.hold_reasons.end()));
+      json.texts("tracking_conditions", std::vector<std::string>(status.conditions.begin(), status.conditions.end()));
+      json.number("beyond_reach_max_m", status.beyond_reach_max);
+      json.integer("condition_episodes_max", static_cast<long long>(status.condition_episodes_max));
+      std::vector<std::string> last_conditions;
+      for (const auto& chain : status.last.chains())
+        last_conditions.push_back(chain.chain() + ": " + chain.condition());
+      json.texts("last_conditions", last_conditions);
       json.save(json_path);
     }
   } catch (const std::exception& error) {

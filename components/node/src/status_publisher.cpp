@@ -105,6 +105,33 @@ void StatusPublisher::stopAndPublishFinal(double ack_timeout_s) {
   }
 }
 
+void StatusPublisher::logCondition(std::size_t chain, const cdik_msgs::msg::dds_::ChainStatus_& status) {
+  // Once per episode (and once when it ends): the status thread sees every episode, each lasts 0.25 s or more.
+  if (chain >= logged_conditions_.size()) return;
+  LoggedCondition& logged = logged_conditions_[chain];
+  if (status.condition() == logged.condition && status.condition_episodes() == logged.episodes) return;
+  if (status.condition() == "blocked") {
+    spdlog::warn("chain '{}' blocked: {} holds it, the tool is {:.3f} m from its target", status.chain(),
+                 status.blocking_pair(), status.position_error_m());
+  } else if (status.condition() == "out of reach") {
+    if (status.beyond_reach_m() > 0.0) {
+      spdlog::warn(
+          "chain '{}': target out of reach ({:.3f} m beyond what the chain can reach); stopping at the "
+          "reachable boundary",
+          status.chain(), status.beyond_reach_m());
+    } else {
+      spdlog::warn(
+          "chain '{}': target out of reach (no joint motion brings the tool closer, {:.3f} m away); "
+          "stopping there",
+          status.chain(), status.position_error_m());
+    }
+  } else if (!logged.condition.empty() && logged.condition != "tracking") {
+    spdlog::info("chain '{}' follows its target again (after: {})", status.chain(), logged.condition);
+  }
+  logged.condition = status.condition();
+  logged.episodes = status.condition_episodes();
+}
+
 std::string StatusPublisher::pairText(int pair, int body_a) const {
   if (pair >= 0 && pair < static_cast<int>(model_.pairs.size())) {
     const core::CollisionPair& p = model_.pairs[static_cast<std::size_t>(pair)];
@@ -157,6 +184,13 @@ void StatusPublisher::publishOnce() {
       out.target_valid(chain.target_valid);
       out.position_error_m(chain.position_error_m);
       out.orientation_error_rad(chain.orientation_error_rad);
+      out.condition(core::toString(chain.report.condition));
+      out.blocking_pair(chain.report.condition == core::TrackingCondition::kBlocked
+                            ? pairText(chain.report.blocking_pair, chain.report.blocking_body)
+                            : std::string());
+      out.beyond_reach_m(chain.report.beyond_reach);
+      out.condition_episodes(chain.report.condition_episodes);
+      logCondition(static_cast<std::size_t>(c), out);
     }
     status_.ik_time_us(snapshot.ik_time_us);
     status_.cds_time_us(snapshot.cds_time_us);

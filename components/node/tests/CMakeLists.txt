@@ -67,7 +67,9 @@ cdik_node_pytest_cases(cdik_node_process test_node_processes.py 90 "integration"
   test_bad_maps_are_rejected_and_the_previous_map_stays
   test_stale_map_holds_or_keeps_as_configured
   test_realtime_policies_of_the_threads
-  test_busy_wait_keeps_both_triggers_running)
+  test_busy_wait_keeps_both_triggers_running
+  test_a_target_out_of_reach_is_reported_and_the_arm_stops
+  test_a_blocked_forearm_is_reported_with_its_pair)
 
 # The node's runtime parameters (test_node_parameters.py): the real node against cdik-param, the concurrent
 # test clients of components/parameters and a Cyclone DDS peer (cyclone_peer.py); DDS domains 130..159.

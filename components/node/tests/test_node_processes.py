@@ -43,6 +43,8 @@ TEST_INDEX = {
     "test_stale_map_holds_or_keeps_as_configured": 10,
     "test_realtime_policies_of_the_threads": 11,
     "test_busy_wait_keeps_both_triggers_running": 12,
+    "test_a_target_out_of_reach_is_reported_and_the_arm_stops": 14,
+    "test_a_blocked_forearm_is_reported_with_its_pair": 15,
 }
 
 
@@ -437,3 +439,98 @@ def test_realtime_policies_of_the_threads(run):
     assert all(policy != fifo for policy, _ in policies.get("cdik-map-worker", [])), policies
     node.signal(signal.SIGINT)
     assert node.wait(15) == 0, node.output()
+
+
+# ---------------------------------------------------------------------------------- honest edges (issue 12.7)
+
+# tool0 at ur10e_box's default posture (the core's forward kinematics: tool pointing down, x y z, qx qy qz qw).
+DEFAULT_TOOL = (0.174147, -0.691399, 0.676850, 0.0, 1.0, 0.0, 0.0)
+UR10E_VELOCITY_LIMIT = 3.1416  # rad/s, the largest of the UR10e URDF's joint limits
+
+
+def write_trajectory(path, legs, rate=125.0):
+    """A cdik-operator trajectory CSV: `legs` is [(duration_s, from_xyz, to_xyz)], linear between, orientation of
+    DEFAULT_TOOL throughout."""
+    rows = ["t,chain,x,y,z,qx,qy,qz,qw"]
+    t = 0.0
+    for duration, start, end in legs:
+        steps = max(1, int(round(duration * rate)))
+        for k in range(steps):
+            a = k / steps
+            p = [s0 + a * (s1 - s0) for s0, s1 in zip(start, end)]
+            rows.append(f"{t:.6f},arm,{p[0]:.6f},{p[1]:.6f},{p[2]:.6f}," + ",".join(str(v) for v in DEFAULT_TOOL[3:]))
+            t += 1.0 / rate
+    path.write_text("\n".join(rows) + "\n")
+    return path
+
+
+def run_trajectory(run, trajectory, seconds, config_extra=""):
+    node = run("node", [NODE, "--config", write_config(run.dir, run.domain, config_extra)])
+    listener, summary = listener_summary(run, "listener", "--duration", seconds)
+    operator = run("operator", [OPERATOR, "--domain", run.domain, "--trajectory", trajectory])
+    finish(listener)
+    finish(operator)
+    node.signal(signal.SIGINT)
+    assert node.wait(15) == 0, node.output()
+    return load(summary), node.output()
+
+
+def test_a_target_out_of_reach_is_reported_and_the_arm_stops(run):
+    # 1 s at the default tool pose, 3 s at a pose 10 m away (well-formed, in the scene frame), 3 s back.
+    start = DEFAULT_TOOL[:3]
+    far = (10.0, start[1], start[2])
+    trajectory = write_trajectory(run.dir / "far.csv", [(1.0, start, start), (3.0, far, far), (3.0, start, start)])
+    result, log = run_trajectory(run, trajectory, 7.0)
+    assert "arm: out of reach" in result["tracking_conditions"], result
+    # 10 m from the shoulder axis' origin (0, 0, 0.1807), the UR10e's reach bound 1.447 m.
+    assert 8.0 < result["beyond_reach_max_m"] < 9.0, result
+    assert result["condition_episodes_max"] == 1, result
+    assert log.count("target out of reach (") == 1, log
+    assert "chain 'arm' follows its target again (after: out of reach)" in log, log
+    assert result["last_conditions"] == ["arm: tracking"], result
+    assert result["max_velocity"] <= UR10E_VELOCITY_LIMIT, result
+    assert 124.0 <= result["rate_hz"] <= 126.0, result
+
+
+def test_a_blocked_forearm_is_reported_with_its_pair(run):
+    # ur10e_box with a slab 12 cm under the middle of the forearm at the default posture; the operator lowers the
+    # tool 25 cm (the forearm meets the slab on the way), holds it there, then brings it back.
+    slab_scene = run.dir / "slab_scene.yaml"
+    slab_scene.write_text(f"""scene_frame: world
+robots:
+  - name: arm
+    urdf: embedded:ur10e
+    base_link: base_link
+    tool_link: tool0
+    default_posture: [-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
+    acceleration_limit: 12.0
+obstacles:
+  - name: box
+    box: [0.36, 0.24, 0.36]
+    pose: {{xyz: [0.0, -0.8, 0.0]}}
+  - name: pedestal
+    cylinder: {{radius: 0.12, length: 0.8}}
+    pose: {{xyz: [0.0, 0.0, -0.401]}}
+  - name: slab
+    box: [0.15, 0.15, 0.02]
+    pose: {{xyz: [0.087074, -0.285774, 0.673400]}}
+allowed_collisions:
+  - [arm/base_link_inertia, pedestal]
+parameters:
+  clearance: 0.010
+  horizon: 0.2
+  loop_rate: 125
+""")
+    start = DEFAULT_TOOL[:3]
+    below = (start[0], start[1], start[2] - 0.25)
+    trajectory = write_trajectory(run.dir / "down.csv", [(1.0, start, start), (1.0, start, below),
+                                                         (3.0, below, below), (1.0, below, start),
+                                                         (2.0, start, start)])
+    result, log = run_trajectory(run, trajectory, 8.0, f"scene: {slab_scene}\n")
+    assert "arm: blocked (arm/forearm_link - slab)" in result["tracking_conditions"], result
+    assert result["condition_episodes_max"] == 1, result
+    assert log.count("chain 'arm' blocked: arm/forearm_link - slab holds it") == 1, log
+    assert "chain 'arm' follows its target again (after: blocked)" in log, log
+    assert result["last_conditions"] == ["arm: tracking"], result
+    # Blocked is still collision-safe: the clearance holds while the operator pushes.
+    assert result["min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result

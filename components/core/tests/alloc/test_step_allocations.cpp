@@ -161,5 +161,27 @@ TEST(StepAllocations, NoHeapAllocationInTheBimanualScene) {
   EXPECT_EQ(allocations, 0);
 }
 
+TEST(StepAllocations, NoHeapAllocationTowardsATargetOutOfReach) {
+  // The honest edges' paths: a target 10 m away for 2 s (the reach clamp, the slowdown near the stretched
+  // posture and its probe, the out-of-reach report), then the default tool pose for 2 s, over and over.
+  if (!CDIK_COUNT_ALLOCATIONS) GTEST_SKIP() << "allocation counting is disabled under AddressSanitizer";
+  const SceneFile scene = loadSceneFile("ur10e_box");
+  const SceneModel model = buildScene(scene.spec);
+  const SceneVector q0 = model.chains[0].default_posture;
+  Workspace ws(model);
+  sceneMinimumDistance(model, ws, q0, 0.0);
+  std::vector<std::array<ChainTarget, kMaxChains>> path;
+  for (int k = 0; k < 500; ++k) {
+    std::array<ChainTarget, kMaxChains> targets{};
+    targets[0].valid = true;
+    targets[0].X_ST = ws.kinematics[0].X_ST;
+    if (k < 250) targets[0].X_ST.translation() = Eigen::Vector3d(10.0, 0.0, 0.5);
+    path.push_back(targets);
+  }
+  long contact_cycles = 0;
+  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, contact_cycles);
+  EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
+}
+
 }  // namespace
 }  // namespace cdik::core

@@ -32,6 +32,21 @@ void toolJacobian(const ChainModel& chain, const ChainKinematics& kinematics, Ch
 /// n x n joint-space inertia M(q) = sum over links of m Jv^T Jv + Jw^T I Jw (symmetric positive semi-definite).
 void massMatrix(const ChainModel& chain, const ChainKinematics& kinematics, ChainMatrix& M);
 
+/// How far the tool origin can be from the chain's first joint origin (fixed in S: its parent is the base), at
+/// any joint positions within the limits: the sum of the distances between consecutive joint origins and from
+/// the last one to the tool (constant for revolute joints; a prismatic joint adds its longest stroke). An upper
+/// bound, m: a target farther than this from p_SoJ0_S cannot be reached.
+/// `safe` is where CLIK stops a target beyond it (motion_core.cpp): kSafeReachFraction of the largest distance
+/// found over `samples` random joint positions within the limits (deterministic), so that an unreachable target
+/// never drives the chain into the stretched, singular posture where damped least squares lets joints whip.
+struct ChainReach {
+  static constexpr double kSafeReachFraction = 0.97;
+  Eigen::Vector3d p_SoJ0_S = Eigen::Vector3d::Zero();
+  double bound = 0.0;  ///< m
+  double safe = 0.0;   ///< m
+};
+ChainReach chainReach(const ChainModel& chain, int samples = 4000);
+
 /// Rotation vector (axis * angle, |angle| <= pi) of R: the quaternion log used for orientation errors.
 Eigen::Vector3d rotationLog(const Eigen::Matrix3d& R);
 

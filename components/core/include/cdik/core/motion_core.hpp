@@ -25,6 +25,7 @@
 #include "cdik/core/limits.hpp"
 #include "cdik/core/pgs_solver.hpp"
 #include "cdik/core/scene_model.hpp"
+#include "cdik/core/tracking_monitor.hpp"
 
 namespace cdik::core {
 
@@ -87,6 +88,14 @@ struct ChainReport {
   bool constraints_active = false;  ///< some contact of this chain had lambda > 0
   int contact_count = 0;
   bool target_valid = false;
+  // Honest edges (tracking_monitor.hpp): from a chain's valid targets; without one (or holding) a condition
+  // ends after its leave time.
+  TrackingCondition condition = TrackingCondition::kTracking;
+  int blocking_pair = -1;                ///< while blocked: the holding contact's pair (-1: a dynamic obstacle)
+  int blocking_body = -1;                ///< while blocked: its robot body (a link of this chain other than the tool's)
+  double tool_error = 0.0;               ///< m, |p_target - p_tool| at the state this cycle started from
+  double beyond_reach = 0.0;             ///< m, how far the target lies outside the chain's reach bound (0: inside)
+  std::uint32_t condition_episodes = 0;  ///< blocked / out-of-reach episodes of this chain since construction
 };
 
 struct StepOutput {
@@ -154,6 +163,14 @@ class Workspace {
   SceneVector last_good_q_command;
   SceneVector last_good_qd_command;
   bool has_good_command = false;
+  std::array<ChainReach, kMaxChains> reach;  ///< per chain, from the model
+  /// m, per chain: CLIK aims no farther from the chain's first joint than min(reach.safe, this); set to the tool's
+  /// distance when the chain stalls short of its aim with no contact holding it, +inf again when it tracks.
+  std::array<double, kMaxChains> stall_radius;
+  std::array<Eigen::Vector3d, kMaxChains> p_S_aim;  ///< per chain, the position CLIK aimed at this cycle
+  /// Per chain, the commanded tool progress towards the aim over what CLIK asked, smoothed over kEnterTime.
+  std::array<double, kMaxChains> aim_progress_ratio;
+  std::array<ChainTrackingState, kMaxChains> tracking;  ///< per chain, between cycles
 };
 
 /// One cycle. Never throws. `output` is fully written on return.

@@ -6,6 +6,7 @@
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -57,6 +58,8 @@ class StatusPublisher {
   void reportWriteTiming(bool last_account = false);
   void drainTiming();
   std::string pairText(int pair, int body_a) const;
+  /// Logs a chain's tracking condition when it changed (blocked, out of reach, following again).
+  void logCondition(std::size_t chain, const cdik_msgs::msg::dds_::ChainStatus_& status);
 
   eprosima::fastdds::dds::DataWriter* writer_;
   const core::SceneModel& model_;
@@ -79,6 +82,11 @@ class StatusPublisher {
   std::int64_t step_change_log_ns_ = 0;
   std::uint64_t pose_deadline_misses_logged_ = 0;
   std::int64_t deadline_log_ns_ = 0;
+  struct LoggedCondition {
+    std::string condition;  ///< empty: none published yet
+    std::uint32_t episodes = 0;
+  };
+  std::array<LoggedCondition, core::kMaxChains> logged_conditions_;
 
   std::mutex stop_mutex_;
   std::condition_variable stop_signal_;
