@@ -422,23 +422,14 @@ def test_every_fresh_client_gets_a_reply(distro, rmw, tmp_path):
     # participant, never delivered); after it 100 of 100 (Humble) and 60 of 60 (Jazzy). Fast DDS clients never
     # lost one (35 of 35). 20 calls catch the old loss rate in roughly 4 runs of 10 on Humble: a regression test,
     # not a proof.
-    build = ros2.require_ros2(distro)
-    ros2.require_cdik("cdik_node")
-    domain = DOMAIN_CLI + 4 + COMBOS.index((distro, rmw))
-    with DefaultCdikNode(domain, tmp_path / "cdik", "startup: {first_pose_wait: 0.0}\n") as node, \
-            ros2.Ros2Env(build, rmw, domain, tmp_path / "ros") as env:
-        ros2.wait_for_output(node.child, r"loop running", 15)
-        outcomes = []
-        for _ in range(20):
-            started = time.monotonic()
-            done = env.ros2(["service", "call", "/cdik/get_parameters", "rcl_interfaces/srv/GetParameters",
-                             "{names: [clearance]}"], timeout=8)
-            answered = "double_value=0.01" in done.stdout
-            sent = "making request" in done.stdout
-            outcomes.append("ok" if answered else "no reply" if sent else f"rc {done.returncode}")
-            assert node.child.poll() is None, node_state(node)
-            print(f"  {outcomes[-1]} after {time.monotonic() - started:.1f} s")
-        assert outcomes.count("ok") == len(outcomes), f"{distro}/{rmw}: {outcomes}\n{node.output()[-3000:]}"
+    def outcome(done):
+        if "double_value=0.01" in done.stdout:
+            return "ok"
+        return "no reply" if "making request" in done.stdout else f"rc {done.returncode}"
+
+    _every_fresh_process_succeeds(distro, rmw, tmp_path, DOMAIN_CLI + 4, 20, timeout=8, outcome=outcome,
+                                  args=["service", "call", "/cdik/get_parameters",
+                                        "rcl_interfaces/srv/GetParameters", "{names: [clearance]}"])
 
 
 @pytest.mark.parametrize("distro,rmw", COMBOS, ids=IDS)
@@ -447,23 +438,33 @@ def test_fresh_cli_finds_the_node_with_the_default_spin(distro, rmw, tmp_path):
     # times: every one must find the node and read the value, no retry. Before cdik repeated its first SEDP
     # heartbeats to each new peer (ros_dds/src/sedp_heartbeat_repeater.hpp), Humble's rmw_cyclonedds said "Node not
     # found" in 4 of 15 such runs (a dropped heartbeat, then Fast DDS 2.9's 1 s heartbeat period): 12 in a row
-    # passed about 1 run in 50. After: 20 of 20 on each distro x RMW.
+    # passed about 1 run in 40. After: 20 of 20 on each distro x RMW.
+    def outcome(done):
+        if re.search(r"Double value is: 0\.01\b", done.stdout):
+            return "ok"
+        text = done.stdout + done.stderr
+        return "node not found" if "Node not found" in text else f"rc {done.returncode}: {text.strip()[:120]}"
+
+    _every_fresh_process_succeeds(distro, rmw, tmp_path, DOMAIN_SPIN, 12, timeout=15, outcome=outcome,
+                                  args=["param", "get", "/cdik", "clearance"])
+
+
+def _every_fresh_process_succeeds(distro, rmw, tmp_path, domain_base, count, timeout, outcome, args):
+    """`ros2 <args>` from `count` new processes beside a default-config cdik_node: `outcome(done)` must be "ok"
+    for every one (no retry), and the node must stay up."""
     build = ros2.require_ros2(distro)
     ros2.require_cdik("cdik_node")
-    domain = DOMAIN_SPIN + COMBOS.index((distro, rmw))
+    domain = domain_base + COMBOS.index((distro, rmw))
     with DefaultCdikNode(domain, tmp_path / "cdik", "startup: {first_pose_wait: 0.0}\n") as node, \
             ros2.Ros2Env(build, rmw, domain, tmp_path / "ros") as env:
         ros2.wait_for_output(node.child, r"loop running", 15)
         outcomes = []
-        for _ in range(12):
+        for _ in range(count):
             started = time.monotonic()
-            done = env.ros2(["param", "get", "/cdik", "clearance"], timeout=15)
-            found = re.search(r"Double value is: 0\.01\b", done.stdout) is not None
-            outcomes.append("ok" if found else "node not found" if "Node not found" in done.stdout + done.stderr
-                            else f"rc {done.returncode}: {(done.stdout + done.stderr).strip()[:120]}")
+            outcomes.append(outcome(env.ros2(args, timeout=timeout)))
             assert node.child.poll() is None, node_state(node)
             print(f"  {outcomes[-1]} after {time.monotonic() - started:.1f} s")
-        assert outcomes.count("ok") == len(outcomes), f"{distro}/{rmw}: {outcomes}"
+        assert outcomes.count("ok") == len(outcomes), f"{distro}/{rmw}: {outcomes}\n{node.output()[-3000:]}"
 
 
 # ------------------------------------------------------------------------ point 0: a Jazzy Fast DDS 2.14 peer
