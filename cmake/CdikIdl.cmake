@@ -29,7 +29,11 @@ function(cdik_generate_idl out_sources out_include_dir)
       OUTPUT ${outputs}
       COMMAND ${CMAKE_COMMAND} -E rm -rf "${scratch}"
       COMMAND ${CMAKE_COMMAND} -E make_directory "${scratch}" "${out_dir}"
-      COMMAND ${CDIK_FASTDDSGEN} -cs -replace -I "${ARG_IDL_ROOT}" -d "${scratch}" "${ARG_IDL_ROOT}/${rel}" > "${scratch}.log"
+      # -t: fastddsgen preprocesses the IDL and each one it includes into <temp dir>/<Name>.idl.cc, by default
+      # /tmp: two IDLs built in parallel that include the same one (Quaternion.idl and PoseStamped.idl) then
+      # truncate each other's file, and fastddsgen dies with "project is null" (twice in seven fresh builds).
+      COMMAND ${CDIK_FASTDDSGEN} -cs -replace -I "${ARG_IDL_ROOT}" -t "${scratch}" -d "${scratch}"
+        "${ARG_IDL_ROOT}/${rel}" > "${scratch}.log"
       COMMAND ${CMAKE_COMMAND} -E copy
         "${scratch}/${name}.h" "${scratch}/${name}.cxx"
         "${scratch}/${name}PubSubTypes.h" "${scratch}/${name}PubSubTypes.cxx"
