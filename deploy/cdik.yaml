@@ -66,6 +66,8 @@ startup:
   ik_first_pose: true      # internal state, no initial_q in the scene: start at a collision-free IK of the
                            # first operator poses (else the chains' default postures)
   first_pose_wait: 5.0     # s, [0, 600]: wait this long for those first poses
+  first_poses_window: 0.5  # s, [0, 30]: then collect the operator's poses this long; the IK branch chosen
+                           # keeps every link's clearance along them (0: the first pose alone)
 
 input:
   max_pose_age: 0.1          # s, [0, 3600]: reject a pose stamped longer ago (or as far ahead); 0: no check

@@ -275,12 +275,14 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
                                 {{"internal", StateSource::kInternal}, {"joint_states", StateSource::kJointStates}});
   config.state.timeout = state.number("timeout", config.state.timeout, 0.0, 10.0, true, "s");
 
-  const Section startup = root.child("startup", {"joint_states_wait", "ik_first_pose", "first_pose_wait"});
+  const Section startup = root.child("startup", {"joint_states_wait", "ik_first_pose", "first_pose_wait", "first_poses_window"});
   config.startup.joint_states_wait =
       startup.number("joint_states_wait", config.startup.joint_states_wait, 0.0, 600.0, false, "s");
   config.startup.ik_first_pose = startup.boolean("ik_first_pose", config.startup.ik_first_pose);
   config.startup.first_pose_wait =
       startup.number("first_pose_wait", config.startup.first_pose_wait, 0.0, 600.0, false, "s");
+  config.startup.first_poses_window =
+      startup.number("first_poses_window", config.startup.first_poses_window, 0.0, 30.0, false, "s");
 
   const Section input = root.child("input", {"max_pose_age", "quaternion_tolerance"});
   config.input.max_pose_age = input.number("max_pose_age", config.input.max_pose_age, 0.0, 3600.0, false, "s");

@@ -81,29 +81,59 @@ StartState chooseStartState(const StartupInputs& inputs) {
       }
       return true;
     });
+    core::FirstPoses first_poses;
     std::array<core::ChainTarget, core::kMaxChains> targets{};
     int with_target = 0;
-    for (std::size_t c = 0; c < inputs.poses.size(); ++c) {
-      if (inputs.poses[c]->latestForStartup(targets[c].X_ST)) {
+    auto sample = [&] {  // the newest accepted pose of every chain; true when any differs from the last sample
+      bool changed = first_poses.empty();
+      for (std::size_t c = 0; c < inputs.poses.size(); ++c) {
+        Eigen::Isometry3d X_ST;
+        if (!inputs.poses[c]->latestForStartup(X_ST)) continue;
+        changed = changed || !targets[c].valid || !X_ST.isApprox(targets[c].X_ST, 0.0);
         targets[c].valid = true;
-        ++with_target;
+        targets[c].X_ST = X_ST;
       }
-    }
+      if (changed) first_poses.push_back(targets);
+      return false;
+    };
+    sample();
+    for (const core::ChainTarget& target : targets) with_target += target.valid ? 1 : 0;
     if (!all) {
       spdlog::warn("operator poses for {} of {} chains within startup.first_pose_wait = {} s", with_target,
                    inputs.poses.size(), config.startup.first_pose_wait);
+    }
+    if (with_target > 0 && config.startup.first_poses_window > 0.0 && !stopRequested(inputs)) {
+      phase("collecting the operator's first poses for " + std::to_string(config.startup.first_poses_window) + " s");
+      waitFor(inputs, config.startup.first_poses_window, sample);
     }
     if (with_target > 0 && !stopRequested(inputs)) {
       phase("searching a collision-free IK of the first poses");
       std::string why;
       const auto t0 = monotonicNs();
-      const auto ik = core::findCollisionFreeIk(model, inputs.config, targets, core::IkSearchOptions{}, why);
+      const auto ik = core::findCollisionFreeIk(model, inputs.config, first_poses, core::IkSearchOptions{}, why);
       if (ik) {
-        start.q = ik->q;
+        start.q = ik->q_latest;
         start.from_first_pose_ik = true;
-        start.origin = "a collision-free IK of the first operator poses (" + std::to_string(ik->starts_tried) +
-                       " starts, " + std::to_string(ik->solutions_found) + " converged, " +
-                       std::to_string(static_cast<int>(nsToSeconds(monotonicNs() - t0) * 1e3)) + " ms)";
+        std::string branch = ik->branch_rank == 0 ? "the branch nearest to the default posture"
+                                                  : "branch " + std::to_string(ik->branch_rank + 1) +
+                                                        " by nearness "
+                                                        "to the default posture";
+        branch += " of " + std::to_string(ik->branches);
+        if (ik->keeps_clearance_along_path) {
+          branch += ik->branch_rank == 0 ? "" : " (the nearer ones come closer than the clearance along them)";
+        } else {
+          branch += ", none keeps the clearance along them: the one that comes least close";
+        }
+        start.origin = "a collision-free IK of the first operator poses (" + std::to_string(ik->path_poses) +
+                       " poses; " + branch + "; path margin " + std::to_string(ik->path_margin) + " m; " +
+                       std::to_string(ik->starts_tried) + " starts, " + std::to_string(ik->solutions_found) +
+                       " converged, " + std::to_string(static_cast<int>(nsToSeconds(monotonicNs() - t0) * 1e3)) +
+                       " ms)";
+        start.branch_rank = ik->branch_rank;
+        if (!ik->keeps_clearance_along_path) {
+          spdlog::warn("no IK branch keeps every link's clearance along the first {} operator poses (best margin {} m)",
+                       ik->path_poses, ik->path_margin);
+        }
       } else {
         spdlog::warn("no collision-free IK of the first operator poses ({}); starting from the default posture", why);
       }

@@ -69,7 +69,8 @@ cdik_node_pytest_cases(cdik_node_process test_node_processes.py 90 "integration"
   test_realtime_policies_of_the_threads
   test_busy_wait_keeps_both_triggers_running
   test_a_target_out_of_reach_is_reported_and_the_arm_stops
-  test_a_blocked_forearm_is_reported_with_its_pair)
+  test_a_blocked_forearm_is_reported_with_its_pair
+  test_the_start_up_ik_chooses_the_branch_that_keeps_the_clearance)
 
 # The node's runtime parameters (test_node_parameters.py): the real node against cdik-param, the concurrent
 # test clients of components/parameters and a Cyclone DDS peer (cyclone_peer.py); DDS domains 130..159.

@@ -64,7 +64,7 @@ topics:
   octomap_full_enabled: true
 loop: {trigger: pose, sched_fifo: true, sched_priority: 90, cpu: 1, mlockall: true, busy_wait: 0.0003}
 state: {source: joint_states, timeout: 0.05}
-startup: {joint_states_wait: 1.5, ik_first_pose: false, first_pose_wait: 0}
+startup: {joint_states_wait: 1.5, ik_first_pose: false, first_pose_wait: 0, first_poses_window: 1.5}
 input: {max_pose_age: 0, quaternion_tolerance: 0.01}
 command: {joint_name_prefix: chain, stamp: target}
 controller_output: {enabled: true, topic: /fvc/commands, interface: velocity}
@@ -85,6 +85,7 @@ parameters: {clearance: 0.02, pgs_max_iterations: 50}
   EXPECT_DOUBLE_EQ(config.loop.busy_wait, 0.0003);
   EXPECT_EQ(config.state.source, StateSource::kJointStates);
   EXPECT_FALSE(config.startup.ik_first_pose);
+  EXPECT_DOUBLE_EQ(config.startup.first_poses_window, 1.5);
   EXPECT_EQ(config.command.joint_name_prefix, JointNamePrefix::kChain);
   EXPECT_EQ(config.command.stamp, CommandStamp::kTarget);
   EXPECT_EQ(config.controller_output.interface, ControllerInterface::kVelocity);

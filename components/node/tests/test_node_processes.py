@@ -8,6 +8,7 @@ Run by ctest (components/node/tests/CMakeLists.txt) with the executables in CDIK
 CDIK_LISTENER_EXE, CDIK_MAP_PUBLISHER_EXE.
 """
 
+import csv as csv_module
 import json
 import os
 import signal
@@ -45,6 +46,7 @@ TEST_INDEX = {
     "test_busy_wait_keeps_both_triggers_running": 12,
     "test_a_target_out_of_reach_is_reported_and_the_arm_stops": 14,
     "test_a_blocked_forearm_is_reported_with_its_pair": 15,
+    "test_the_start_up_ik_chooses_the_branch_that_keeps_the_clearance": 16,
 }
 
 
@@ -464,6 +466,36 @@ def write_trajectory(path, legs, rate=125.0):
     return path
 
 
+def ur10e_box_with(path, name, size, xyz):
+    """The embedded ur10e_box scene (as its YAML in embedded_scenes.cpp) and one more box obstacle."""
+    path.write_text(f"""scene_frame: world
+robots:
+  - name: arm
+    urdf: embedded:ur10e
+    base_link: base_link
+    tool_link: tool0
+    default_posture: [-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
+    acceleration_limit: 12.0
+obstacles:
+  - name: box
+    box: [0.36, 0.24, 0.36]
+    pose: {{xyz: [0.0, -0.8, 0.0]}}
+  - name: pedestal
+    cylinder: {{radius: 0.12, length: 0.8}}
+    pose: {{xyz: [0.0, 0.0, -0.401]}}
+  - name: {name}
+    box: [{size[0]}, {size[1]}, {size[2]}]
+    pose: {{xyz: [{xyz[0]}, {xyz[1]}, {xyz[2]}]}}
+allowed_collisions:
+  - [arm/base_link_inertia, pedestal]
+parameters:
+  clearance: 0.010
+  horizon: 0.2
+  loop_rate: 125
+""")
+    return path
+
+
 def run_trajectory(run, trajectory, seconds, config_extra=""):
     node = run("node", [NODE, "--config", write_config(run.dir, run.domain, config_extra)])
     listener, summary = listener_summary(run, "listener", "--duration", seconds)
@@ -495,32 +527,7 @@ def test_a_target_out_of_reach_is_reported_and_the_arm_stops(run):
 def test_a_blocked_forearm_is_reported_with_its_pair(run):
     # ur10e_box with a slab 12 cm under the middle of the forearm at the default posture; the operator lowers the
     # tool 25 cm (the forearm meets the slab on the way), holds it there, then brings it back.
-    slab_scene = run.dir / "slab_scene.yaml"
-    slab_scene.write_text(f"""scene_frame: world
-robots:
-  - name: arm
-    urdf: embedded:ur10e
-    base_link: base_link
-    tool_link: tool0
-    default_posture: [-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
-    acceleration_limit: 12.0
-obstacles:
-  - name: box
-    box: [0.36, 0.24, 0.36]
-    pose: {{xyz: [0.0, -0.8, 0.0]}}
-  - name: pedestal
-    cylinder: {{radius: 0.12, length: 0.8}}
-    pose: {{xyz: [0.0, 0.0, -0.401]}}
-  - name: slab
-    box: [0.15, 0.15, 0.02]
-    pose: {{xyz: [0.087074, -0.285774, 0.673400]}}
-allowed_collisions:
-  - [arm/base_link_inertia, pedestal]
-parameters:
-  clearance: 0.010
-  horizon: 0.2
-  loop_rate: 125
-""")
+    slab_scene = ur10e_box_with(run.dir / "slab_scene.yaml", "slab", (0.15, 0.15, 0.02), (0.087074, -0.285774, 0.6734))
     start = DEFAULT_TOOL[:3]
     below = (start[0], start[1], start[2] - 0.25)
     trajectory = write_trajectory(run.dir / "down.csv", [(1.0, start, start), (1.0, start, below),
@@ -534,3 +541,47 @@ parameters:
     assert result["last_conditions"] == ["arm: tracking"], result
     # Blocked is still collision-safe: the clearance holds while the operator pushes.
     assert result["min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result
+
+
+def test_the_start_up_ik_chooses_the_branch_that_keeps_the_clearance(run):
+    # ur10e_box with a wall 25 cm behind the base at the elbow's height. The operator draws the tool 25 cm towards
+    # the base and back, twice: at the default posture's branch (elbow up) the elbow swings back into the wall; the
+    # elbow-down branch keeps the clearance (core test IkSearch.*). The node collects the first 2.5 s of poses
+    # (startup.first_poses_window) and starts on the elbow-down branch; with the first pose alone it starts on
+    # the nearest branch and is blocked by the wall.
+    wall_scene = ur10e_box_with(run.dir / "wall_scene.yaml", "wall", (0.5, 0.1, 0.4), (0.0, 0.25, 0.8))
+    start = DEFAULT_TOOL[:3]
+    back = (start[0], start[1] + 0.25, start[2])
+    trajectory = write_trajectory(run.dir / "back.csv", [(2.0, start, back), (2.0, back, start),
+                                                         (2.0, start, back), (2.0, back, start), (3.0, start, start)])
+
+    def drive(window, name):
+        config = write_config(run.dir, run.domain, f"scene: {wall_scene}\nstartup: {{first_poses_window: {window}}}\n")
+        node = run(f"node_{name}", [NODE, "--config", config])
+        csv = run.dir / f"{name}.csv"
+        listener, summary = listener_summary(run, f"listener_{name}", "--duration", "6", "--scene", wall_scene,
+                                             "--csv", csv)
+        operator = run(f"operator_{name}", [OPERATOR, "--domain", run.domain, "--trajectory", trajectory,
+                                            "--no-wait-command", "--wait-match", "20"])
+        finish(listener)
+        finish(operator)
+        node.signal(signal.SIGINT)
+        assert node.wait(15) == 0, node.output()
+        with open(csv) as rows:
+            first = list(csv_module.reader(rows))[1]  # t_receive_s, stamp_s, then the joints in order
+        return load(summary), node.output(), float(first[3])  # shoulder_lift_joint
+
+    result, log, shoulder_lift = drive(2.5, "window")
+    assert "by nearness to the default posture" in log, log  # "branch k by nearness ...", k > 1
+    assert "the nearer ones come closer than the clearance along them" in log, log
+    assert shoulder_lift > -0.8, shoulder_lift  # elbow down: the upper arm leans forward (the nearest: -pi/2)
+    assert not any("blocked" in c for c in result["tracking_conditions"]), result
+    assert result["tracking_error_max_mm"] < 10.0, result
+    assert result["independent_commands_measured"] == result["commands"], result
+    assert result["independent_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result
+
+    result, log, shoulder_lift = drive(0, "first_pose")
+    assert "the branch nearest to the default posture" in log, log
+    assert abs(shoulder_lift + 1.5708) < 0.2, shoulder_lift
+    assert any(c.startswith("arm: blocked (") and c.endswith(" - wall)") for c in result["tracking_conditions"]), result
+    assert result["independent_min_distance_m"] >= CLEARANCE_M - MAP_TOLERANCE_M, result

@@ -1,6 +1,7 @@
 #include "cdik/tools/tracker.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "cdik/core/ik_search.hpp"
@@ -19,11 +20,28 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
       if (model.chains[c].name == samples[i].chain) by_chain[c].push_back(i);
     }
   }
-  std::array<core::ChainTarget, core::kMaxChains> first_targets{};
-  for (std::size_t c = 0; c < chain_count; ++c) {
-    if (by_chain[c].empty()) continue;
-    first_targets[c].valid = true;
-    first_targets[c].X_ST = samples[by_chain[c].front()].X_ST;
+  // The first poses: at every sample time within the window, each chain's latest sample so far.
+  core::FirstPoses first_poses;
+  double first_time = std::numeric_limits<double>::infinity();
+  for (const auto& indices : by_chain) {
+    if (!indices.empty()) first_time = std::min(first_time, samples[indices.front()].t);
+  }
+  std::vector<std::size_t> next(chain_count, 0);
+  std::array<core::ChainTarget, core::kMaxChains> latest{};
+  for (;;) {
+    double t = std::numeric_limits<double>::infinity();  // the next sample time of any chain
+    for (std::size_t c = 0; c < chain_count; ++c) {
+      if (next[c] < by_chain[c].size()) t = std::min(t, samples[by_chain[c][next[c]]].t);
+    }
+    if (!std::isfinite(t) || (!first_poses.empty() && t > first_time + options.first_poses_window)) break;
+    for (std::size_t c = 0; c < chain_count; ++c) {
+      while (next[c] < by_chain[c].size() && samples[by_chain[c][next[c]]].t <= t) {
+        latest[c].valid = true;
+        latest[c].X_ST = samples[by_chain[c][next[c]]].X_ST;
+        ++next[c];
+      }
+    }
+    first_poses.push_back(latest);
   }
   TrackerSummary summary;
   if (options.initial_q) {
@@ -35,11 +53,14 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
     summary.initial_q_origin = "given";
   } else {
     std::string why;
-    const auto ik = core::findCollisionFreeIk(model, config, first_targets, core::IkSearchOptions{}, why);
+    const auto ik = core::findCollisionFreeIk(model, config, first_poses, core::IkSearchOptions{}, why);
     if (!ik) throw std::runtime_error("no collision-free start state for the first samples: " + why);
     summary.initial_q = ik->q;
-    summary.initial_q_origin = "collision-free IK (" + std::to_string(ik->starts_tried) + " starts, " +
-                               std::to_string(ik->solutions_found) + " converged)";
+    summary.initial_q_origin =
+        "collision-free IK (" + std::to_string(ik->starts_tried) + " starts, " + std::to_string(ik->solutions_found) +
+        " converged; branch " + std::to_string(ik->branch_rank + 1) + " of " + std::to_string(ik->branches) +
+        " by nearness to the default posture, " + (ik->keeps_clearance_along_path ? "keeps" : "does not keep") +
+        " the clearance along the first " + std::to_string(ik->path_poses) + " poses)";
   }
   core::Workspace workspace(model);
   summary.initial_min_distance = core::sceneMinimumDistance(model, workspace, summary.initial_q, 1.0);

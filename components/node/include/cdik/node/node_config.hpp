@@ -124,6 +124,10 @@ struct NodeConfig {
     bool ik_first_pose = true;       ///< internal state without initial_q: start at a collision-free IK of
                                      ///< the first operator poses
     double first_pose_wait = 5.0;    ///< s to wait for those first poses (then: default posture)
+    /// s, [0, 30]: after the first poses, the operator's poses of this long are collected, and the IK branch
+    /// chosen is one that keeps the clearance of every link along them (core/ik_search.hpp); the robot starts
+    /// on it at the latest pose. 0: the first pose alone.
+    double first_poses_window = 0.5;
   } startup;
 
   struct Input {

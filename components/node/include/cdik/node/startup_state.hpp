@@ -2,8 +2,9 @@
 // Where the loop starts. In order: the measured state from /joint_states (state.source: joint_states, waiting
 // up to startup.joint_states_wait); the scene's initial_q (per chain); with the internal state and
 // startup.ik_first_pose, a collision-free IK of the first operator poses (waiting up to
-// startup.first_pose_wait); the chains' default postures. Start-up only: it may allocate, block and take
-// milliseconds (the IK search).
+// startup.first_pose_wait for the first, then collecting startup.first_poses_window of them: the branch keeps
+// every link's clearance along them, core/ik_search.hpp); the chains' default postures. Start-up only: it may allocate,
+// block and take milliseconds (the IK search).
 
 #include <atomic>
 #include <functional>
@@ -23,6 +24,7 @@ struct StartState {
   /// q is the IK of the operator's first poses, not where a robot is known to be: the start-up settle may move
   /// it (startup_settle.hpp); a measured state, initial_q or the default posture stay where they are.
   bool from_first_pose_ik = false;
+  int branch_rank = -1;       ///< of the IK branch chosen (ik_search.hpp), 0: nearest to the default; -1: no IK
   double min_distance = 0.0;  ///< smallest obstacle / self distance at q, m (negative: overlapping)
 };
 

@@ -15,7 +15,10 @@ namespace cdik::tools {
 struct TrackerOptions {
   double settle = 2.0;                         ///< s of tracking the first samples before t = 0 (not reported)
   std::optional<core::SceneVector> initial_q;  ///< else: collision-free IK of the first samples
-  double end_time = -1.0;                      ///< s; < 0: the last sample's time
+  /// s: the IK branch keeps every link's clearance along the samples of this long (as the node's
+  /// startup.first_poses_window, core/ik_search.hpp); 0: the first sample alone
+  double first_poses_window = 0.5;
+  double end_time = -1.0;                                          ///< s; < 0: the last sample's time
   const core::DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
 };
 
