@@ -8,5 +8,5 @@ target_include_directories(cdik_reference PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(cdik_reference PUBLIC cdik_core fcl)
 
 if(CDIK_BUILD_TESTS)
-  cdik_add_gtest(cdik_reference_tests SOURCES tests/test_scene_distance.cpp LIBS cdik_reference)
+  cdik_add_gtest(cdik_reference_tests SOURCES tests/test_scene_distance.cpp tests/test_clearance_kept.cpp LIBS cdik_reference)
 endif()

@@ -29,8 +29,10 @@ std::vector<ParameterSpec> makeSpecs() {
   return {
       real("clearance", "m", 0.0, 0.5, false, "rho_0: minimum distance kept between robot links and obstacles",
            &C::clearance),
-      real("self_clearance", "m", 0.0, 0.1, false, "minimum distance kept between links of the robots",
+      real("self_clearance", "m", 0.0, 0.1, false, "minimum distance kept between links of one robot",
            &C::self_clearance),
+      real("chain_clearance", "m", 0.0, 0.5, false,
+           "minimum distance kept between links of different robots (hands, grippers, arms)", &C::chain_clearance),
       real("detection_margin", "m", 0.001, 0.2, false,
            "pairs closer than clearance + margin become contacts of the constrained-dynamics solve",
            &C::detection_margin),

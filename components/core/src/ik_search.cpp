@@ -56,18 +56,23 @@ bool isTargetedToolLink(const SceneModel& model, const std::array<ChainTarget, k
   return collision_body.link == chain.dof() && targets[static_cast<std::size_t>(collision_body.chain)].valid;
 }
 
-constexpr double kCheckRange = 0.05;  // m of distance beyond which pairs are not collected
+constexpr double kCheckBeyond = 0.05;  // m beyond the largest clearance: pairs farther are not collected
 
-/// Smallest (distance - needed clearance) over the pairs at q, m (capped at the check range). The targeted
+/// Smallest (distance - needed clearance) over the pairs at q, m (capped at kCheckBeyond). The targeted
 /// tool links' obstacle pairs need `tool_link_needed` (a negative value exempts them).
 double clearanceMargin(const SceneModel& model, const ControllerConfig& config, Workspace& workspace,
                        const std::array<ChainTarget, kMaxChains>& targets, const SceneVector& q,
                        double tool_link_needed) {
-  sceneMinimumDistance(model, workspace, q, kCheckRange);
-  double margin = kCheckRange - std::min(config.clearance, config.self_clearance);
+  const double largest = std::max({config.clearance, config.self_clearance, config.chain_clearance});
+  sceneMinimumDistance(model, workspace, q, largest + kCheckBeyond);
+  double margin = kCheckBeyond;
   for (int k = 0; k < workspace.contact_count; ++k) {
     const Contact& contact = workspace.contacts[static_cast<std::size_t>(k)];
     double needed = config.self_clearance;
+    if (contact.body_b >= 0 && model.robot_bodies[static_cast<std::size_t>(contact.body_a)].chain !=
+                                   model.robot_bodies[static_cast<std::size_t>(contact.body_b)].chain) {
+      needed = config.chain_clearance;
+    }
     if (contact.body_b < 0) {
       needed = isTargetedToolLink(model, targets, contact.body_a) ? tool_link_needed : config.clearance;
       if (needed < 0.0) continue;

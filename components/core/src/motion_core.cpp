@@ -247,6 +247,29 @@ void addManifoldPoints(Workspace& ws, const CollisionBody& a, const fcl::Transfo
   if (second >= 0) emit(candidates[static_cast<std::size_t>(second)]);
 }
 
+/// The nearest points of up to kMeshFeatures further features of a mesh obstacle within the pair's detection
+/// range (distance.hpp: furtherMeshFeatures), each a contact of the pair: a link in a concave corner keeps its
+/// clearance to both walls, where the nearest point alone flips between them and lets the link into the other.
+void addMeshFeatures(Workspace& ws, const CollisionBody& a, const fcl::Transform3d& X_SA,
+                     const Eigen::Vector3d& center_a, const CollisionBody& b, const fcl::Transform3d& X_SB,
+                     const Contact& primary, double detection, CollisionScan& scan) {
+  const double kMaxCos = std::cos(25.0 * M_PI / 180.0);  // features whose normals differ by more than 25 degrees
+  std::array<distance::PairDistanceResult, kMeshFeatures> features;
+  scan.distance_queries += kMeshFeatures;
+  const int count = distance::furtherMeshFeatures(*a.geometry, X_SA, center_a, a.bounding_radius, *b.geometry, X_SB,
+                                                  detection, primary.normal_S, kMaxCos, features.data(), kMeshFeatures);
+  for (int k = 0; k < count; ++k) {
+    const distance::PairDistanceResult& feature = features[static_cast<std::size_t>(k)];
+    Contact extra = primary;
+    extra.feature = 1 + kManifoldProbes + k;
+    extra.distance = feature.distance;
+    extra.p_SoA_S = feature.p_A_S;
+    extra.p_SoB_S = feature.p_B_S;
+    extra.normal_S = (feature.p_A_S - feature.p_B_S) / feature.distance;
+    scan.overflow = !insertContact(ws, extra) || scan.overflow;
+  }
+}
+
 void noteChainDistance(StepOutput& output, int chain, bool self, double distance, int pair, int body_a) {
   ChainReport& report = output.chains[static_cast<std::size_t>(chain)];
   if (self) {
@@ -287,7 +310,9 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     const Eigen::Vector3d center_b =
         self ? ws.p_S_robot_center[static_cast<std::size_t>(pair.body_b)]
              : Eigen::Vector3d(ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)] * b.p_GoCenter_G);
-    const double clearance = self ? config.self_clearance : config.clearance;
+    const bool between_chains = self && a.chain != b.chain;
+    const double clearance =
+        self ? (between_chains ? config.chain_clearance : config.self_clearance) : config.clearance;
     const fcl::Transform3d& X_SGa = ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)];
     const fcl::Transform3d& X_SGb = self ? ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_b)]
                                          : ws.X_S_obstacle_geometry[static_cast<std::size_t>(pair.body_b)];
@@ -335,12 +360,16 @@ CollisionScan scanContacts(const SceneModel& model, const ControllerConfig& conf
     contact.p_SoA_S = d.p_SoA_S;
     contact.p_SoB_S = d.p_SoB_S;
     scan.overflow = !insertContact(ws, contact) || scan.overflow;
-    // Manifolds for obstacle pairs only: link-link contacts are between rounded housings, where the nearest
-    // point is unique, and probing them would double the cost of a cycle.
-    if (!self && !d.penetrating && d.distance <= clearance + config.detection_margin) {
-      addManifoldPoints(ws, a, ws.X_S_robot_geometry[static_cast<std::size_t>(pair.body_a)], b, X_SB, contact, cutoff,
-                        scan);
+    if (d.penetrating || d.distance > clearance + config.detection_margin) continue;
+    // Manifolds for every pair that can meet flat on flat: obstacles, pairs between chains (hand-overs,
+    // gripper on gripper) and attached shapes (grippers, grasped parts). Not between the links of one chain:
+    // their housings are rounded, the nearest point unique, and probing them would double a cycle's cost.
+    if (!self || between_chains || a.attached || b.attached) {
+      addManifoldPoints(ws, a, X_SGa, b, X_SB, contact, cutoff, scan);
     }
+    // A non-convex mesh obstacle: in a concave corner each wall is a nearest feature of its own.
+    if (!self && distance::isTriangleMesh(*b.geometry))
+      addMeshFeatures(ws, a, X_SGa, center_a, b, X_SB, contact, detection, scan);
   }
   if (dynamic_obstacles != nullptr) {
     constexpr int kMaxHitsPerBody = 4;
@@ -850,6 +879,7 @@ double sceneMinimumDistance(const SceneModel& model, Workspace& workspace, const
   ControllerConfig config;
   config.clearance = range;
   config.self_clearance = range;
+  config.chain_clearance = range;
   config.detection_margin = 0.0;
   StepOutput scratch;
   placeRobotBodies(model, workspace, q);

@@ -335,6 +335,7 @@ SceneModel buildScene(const SceneSpec& spec) {
     body.chain = static_cast<int>(c);
     body.link = place->second.first;
     body.X_LG = place->second.second * attached.X_LG;
+    body.attached = true;
     try {
       body.geometry = makeShapeGeometry(attached.shape, "", true, chain_it->max_hull_vertices, body.p_GoCenter_G,
                                         body.bounding_radius);
@@ -354,6 +355,7 @@ SceneModel buildScene(const SceneSpec& spec) {
       body.name = model.chains[c].name + "/slot" + std::to_string(slot);
       body.chain = static_cast<int>(c);
       body.link = model.chains[c].dof();
+      body.attached = true;
       model.robot_bodies.push_back(body);
     }
   }

@@ -47,10 +47,10 @@ DOMAINS = {
 
 PERIOD_S = 1.0 / 125.0
 CONTROLLER_PARAMETERS = [
-    "clearance", "self_clearance", "detection_margin", "loop_rate", "horizon", "position_gain", "orientation_gain",
-    "max_tool_speed", "max_tool_angular_speed", "nullspace_gain", "baumgarte_beta", "pgs_max_iterations",
-    "pgs_tolerance", "damping", "metric_orientation_length", "metric_inertia_weight", "velocity_scaling",
-    "acceleration_scaling", "hold_timeout", "obstacle_timeout",
+    "clearance", "self_clearance", "chain_clearance", "detection_margin", "loop_rate", "horizon", "position_gain",
+    "orientation_gain", "max_tool_speed", "max_tool_angular_speed", "nullspace_gain", "baumgarte_beta",
+    "pgs_max_iterations", "pgs_tolerance", "damping", "metric_orientation_length", "metric_inertia_weight",
+    "velocity_scaling", "acceleration_scaling", "hold_timeout", "obstacle_timeout",
 ]
 ALL_PARAMETERS = CONTROLLER_PARAMETERS + ["robots", "topics"]
 NODE_TOPICS = ["/arm/target_pose", "/octomap_binary", "/cdik/joint_command", "/cdik/status"]
@@ -106,7 +106,7 @@ class StatusFile:
 
 def start_node(run, extra="", args=()):
     node = run("node", [NODE, "--config", write_config(run.dir, run.domain, extra), *args])
-    wait_for_text(node, "/cdik: serving 22 parameters", 30)
+    wait_for_text(node, f"/cdik: serving {len(ALL_PARAMETERS)} parameters", 30)
     return node
 
 

@@ -115,6 +115,7 @@ SceneReference::SceneReference(const core::SceneModel& model) {
 
 SceneDistance SceneReference::measure(const core::SceneModel& model, const core::Workspace& placed) const {
   SceneDistance result;
+  result.min_obstacle_distance.assign(model.obstacles.size(), SceneDistance::kFar);
   struct Candidate {
     std::size_t pair;
     double bound;
@@ -150,7 +151,11 @@ SceneDistance SceneReference::measure(const core::SceneModel& model, const core:
     const std::size_t chain_b = self ? static_cast<std::size_t>(model.robot_bodies[b].chain) : chain_a;
     auto& best_a = self ? result.min_self_distance[chain_a] : result.min_distance[chain_a];
     auto& best_b = self ? result.min_self_distance[chain_b] : result.min_distance[chain_a];
-    if (candidate.bound >= std::max(best_a, best_b)) continue;  // cannot improve either chain's figure
+    // The figure of the pair's kind beside the chains': between chains, or to this obstacle.
+    double unused = SceneDistance::kFar;
+    double& best_kind =
+        self ? (chain_a != chain_b ? result.min_chain_distance : unused) : result.min_obstacle_distance[b];
+    if (candidate.bound >= std::max({best_a, best_b, best_kind})) continue;  // cannot improve any figure
     bool covered = false;
     const Answer answer = self ? shapeDistance(robot_shapes_[a], placed.X_S_robot_geometry[a], robot_shapes_[b],
                                                placed.X_S_robot_geometry[b], covered)
@@ -168,6 +173,7 @@ SceneDistance SceneReference::measure(const core::SceneModel& model, const core:
     if (!self && d < best_a) result.closest_pair = static_cast<int>(candidate.pair);
     best_a = std::min(best_a, d);
     best_b = std::min(best_b, d);
+    best_kind = std::min(best_kind, d);
   }
   return result;
 }

@@ -35,11 +35,22 @@ double nodeLowerBound(const SupportShape& shape, const Vec& centre_S, double rad
   return box.overlapping ? 0.0 : std::max(sphere_bound, box.lower_bound);
 }
 
+/// True when the triangle's nearest-point direction differs enough from every direction of the filter. An
+/// overlapping triangle is always admitted (it has no direction, and it must not be missed).
+bool admitted(const FeatureFilter& filter, const GjkResult& d) {
+  if (d.overlapping || !(d.distance > 0.0)) return true;
+  const Vec direction = (d.p_A_S - d.p_B_S) / d.distance;
+  for (int i = 0; i < filter.count; ++i) {
+    if (direction.dot(filter.directions[i]) >= filter.max_cos) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 MeshDistanceResult meshDistance(const SupportShape& shape, const Vec& centre_S, double radius,
-                                const fcl::BVHModel<fcl::OBBRSSd>& mesh, const Eigen::Isometry3d& X_SM,
-                                double cutoff) noexcept {
+                                const fcl::BVHModel<fcl::OBBRSSd>& mesh, const Eigen::Isometry3d& X_SM, double cutoff,
+                                const FeatureFilter* filter) noexcept {
   MeshDistanceResult result;
   double best = std::numeric_limits<double>::infinity();
   double unsearched = std::numeric_limits<double>::infinity();  // the least bound of subtrees left out
@@ -65,6 +76,7 @@ MeshDistanceResult meshDistance(const SupportShape& shape, const Vec& centre_S, 
       const fcl::Triangle& t = mesh.tri_indices[id];
       const GjkResult d = gjkDistance(
           shape, triangleShape(X_SM * mesh.vertices[t[0]], X_SM * mesh.vertices[t[1]], X_SM * mesh.vertices[t[2]]));
+      if (filter != nullptr && !admitted(*filter, d)) continue;
       if (d.overlapping) {
         result.distance = 0.0;
         result.overlapping = true;

@@ -55,9 +55,16 @@ void* realloc(void* pointer, size_t size) {
 namespace cdik::core {
 namespace {
 
+/// What the counted cycles exercised.
+struct Exercised {
+  long contact_cycles = 0;
+  long mesh_feature_cycles = 0;    ///< with a further feature of a mesh obstacle (Contact::feature > probes)
+  long chain_manifold_cycles = 0;  ///< with a manifold point of a pair between chains
+};
+
 /// Runs `cycles` cycles of a scene along a target path; returns the heap allocations counted during them.
 long allocationsOver(const SceneModel& model, const ControllerConfig& config, const SceneVector& q0,
-                     const std::vector<std::array<ChainTarget, kMaxChains>>& path, int cycles, long& contact_cycles) {
+                     const std::vector<std::array<ChainTarget, kMaxChains>>& path, int cycles, Exercised& exercised) {
   Workspace ws(model);
   StepInput input;
   StepOutput output;
@@ -70,7 +77,7 @@ long allocationsOver(const SceneModel& model, const ControllerConfig& config, co
     input.q = output.q_command;
     input.qd = output.qd_command;
   }
-  contact_cycles = 0;
+  exercised = Exercised{};
   g_allocations = 0;
   g_counting = true;
   for (int k = 0; k < cycles; ++k) {
@@ -78,7 +85,17 @@ long allocationsOver(const SceneModel& model, const ControllerConfig& config, co
     step(model, config, ws, input, output);
     input.q = output.q_command;
     input.qd = output.qd_command;
-    if (output.contact_count > 0) ++contact_cycles;
+    if (output.contact_count > 0) ++exercised.contact_cycles;
+    bool mesh_feature = false, chain_manifold = false;
+    for (int i = 0; i < ws.contact_count; ++i) {
+      const Contact& contact = ws.contacts[static_cast<std::size_t>(i)];
+      mesh_feature = mesh_feature || contact.feature > kManifoldProbes;
+      chain_manifold = chain_manifold || (contact.feature > 0 && contact.body_b >= 0 &&
+                                          model.robot_bodies[static_cast<std::size_t>(contact.body_a)].chain !=
+                                              model.robot_bodies[static_cast<std::size_t>(contact.body_b)].chain);
+    }
+    exercised.mesh_feature_cycles += mesh_feature ? 1 : 0;
+    exercised.chain_manifold_cycles += chain_manifold ? 1 : 0;
   }
   g_counting = false;
   return g_allocations.load();
@@ -119,9 +136,12 @@ void expectNoAllocationPressingOnTheBox(bool box_as_mesh) {
   std::string why;
   const auto start = findCollisionFreeIk(model, scene.config, path.front(), {}, why);
   ASSERT_TRUE(start) << why;
-  long contact_cycles = 0;
-  const long allocations = allocationsOver(model, scene.config, start->q, path, 10000, contact_cycles);
-  EXPECT_GT(contact_cycles, 9000) << "the test must exercise the contact path";
+  Exercised exercised;
+  const long allocations = allocationsOver(model, scene.config, start->q, path, 10000, exercised);
+  EXPECT_GT(exercised.contact_cycles, 9000) << "the test must exercise the contact path";
+  if (box_as_mesh) {
+    EXPECT_GT(exercised.mesh_feature_cycles, 0) << "... and a mesh's further features";
+  }
   EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
 }
 
@@ -155,9 +175,10 @@ TEST(StepAllocations, NoHeapAllocationInTheBimanualScene) {
     }
     path.push_back(targets);
   }
-  long contact_cycles = 0;
-  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, contact_cycles);
-  EXPECT_GT(contact_cycles, 1000);
+  Exercised exercised;
+  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, exercised);
+  EXPECT_GT(exercised.contact_cycles, 1000);
+  EXPECT_GT(exercised.chain_manifold_cycles, 100) << "the hands meet: manifold points between the chains";
   EXPECT_EQ(allocations, 0);
 }
 
@@ -178,8 +199,8 @@ TEST(StepAllocations, NoHeapAllocationTowardsATargetOutOfReach) {
     if (k < 250) targets[0].X_ST.translation() = Eigen::Vector3d(10.0, 0.0, 0.5);
     path.push_back(targets);
   }
-  long contact_cycles = 0;
-  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, contact_cycles);
+  Exercised exercised;
+  const long allocations = allocationsOver(model, scene.config, q0, path, 10000, exercised);
   EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
 }
 

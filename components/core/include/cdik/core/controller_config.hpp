@@ -11,7 +11,8 @@ namespace cdik::core {
 /// each cycle, so a new value takes effect at the next cycle boundary.
 struct ControllerConfig {
   double clearance = 0.010;             ///< rho_0: minimum link-obstacle distance, in m.
-  double self_clearance = 0.003;        ///< minimum link-link and chain-chain distance, in m.
+  double self_clearance = 0.003;        ///< minimum distance between links of one chain, in m.
+  double chain_clearance = 0.010;       ///< minimum distance between links of different chains, in m.
   double detection_margin = 0.010;      ///< contacts are collected within clearance + this margin, in m.
   double loop_rate = 125.0;             ///< control loop rate, in Hz (read-only at run time).
   double horizon = 0.2;                 ///< T: prediction horizon of the CDS and of the optimal controller, in s.

@@ -49,8 +49,8 @@ struct IkSearchResult {
 ///    the clearance, the controller pushes that link out during the settle time;
 /// 2. followed through the later poses (IK continuation, no joint jumping more than max_joint_jump), every
 ///    link but the targeted chains' last keeps its clearance (config.clearance to obstacles,
-///    config.self_clearance to the robot): the operator drives the tool, a link behind it must not be driven
-///    into an obstacle by the branch;
+///    self_clearance within a chain, chain_clearance between chains): the operator drives the tool, a link behind it
+///    must not be driven into an obstacle by the branch;
 /// 3. among the branches meeting 1 and 2, the nearest to the default posture; if none meets 2, the one with the
 ///    largest path_margin.
 /// Chains without a valid target keep their default posture. Nothing when no branch meets 1; `why` then says

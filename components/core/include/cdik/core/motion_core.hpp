@@ -61,12 +61,15 @@ struct StepInput {
 };
 
 /// A contact of the CDS: a pair within its clearance + detection margin at the current state.
-/// Contacts one pair can contribute: its nearest point and up to four manifold points (motion_core.cpp).
-inline constexpr int kManifoldSlots = 5;
+/// Contacts one pair can contribute: its nearest point, up to four manifold points, and for a non-convex mesh
+/// the nearest points of up to two further features (motion_core.cpp).
+inline constexpr int kManifoldProbes = 4;
+inline constexpr int kMeshFeatures = 2;
+inline constexpr int kManifoldSlots = 1 + kManifoldProbes + kMeshFeatures;
 
 struct Contact {
   int pair = -1;             ///< index into SceneModel::pairs, or -1 for a dynamic obstacle
-  int feature = 0;           ///< 0: the pair's nearest point; 1..4: a manifold probe
+  int feature = 0;           ///< 0: the pair's nearest point; 1..4: a manifold probe; 5..6: a mesh's further feature
   int body_a = -1;           ///< robot body
   int body_b = -1;           ///< robot body (self pair) or -1
   double distance = 0.0;     ///< signed distance now, m

@@ -49,6 +49,7 @@ struct CollisionBody {
   Eigen::Vector3d p_GoCenter_G = Eigen::Vector3d::Zero();  ///< centre of a sphere enclosing the geometry
   double bounding_radius = 0.0;                            ///< radius of that sphere, m
   Capsule capsule;                                         ///< a tighter enclosing capsule (broadphase)
+  bool attached = false;  ///< an attached shape or slot (gripper, grasped part): flat faces, manifold contacts
 };
 
 /// A serial chain from its base link to its tool frame. Link i+1 is the child of joint i; link 0 is the base.

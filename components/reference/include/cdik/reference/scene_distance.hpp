@@ -37,6 +37,8 @@ struct SceneDistance {
   static constexpr double kFar = std::numeric_limits<double>::infinity();
   std::array<double, core::kMaxChains> min_distance;       ///< per chain, to the static obstacles
   std::array<double, core::kMaxChains> min_self_distance;  ///< per chain, to other links (same or other chain)
+  double min_chain_distance = kFar;                        ///< between links of different chains
+  std::vector<double> min_obstacle_distance;               ///< per obstacle of the model, to any link
   int closest_pair = -1;      ///< index into SceneModel::pairs of the smallest obstacle distance
   int uncovered_pairs = 0;    ///< pairs the reference cannot measure (see shapeDistance), left out
   int overlapping_pairs = 0;  ///< pairs measured as overlapping (their distance counts as 0)

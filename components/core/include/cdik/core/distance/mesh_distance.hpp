@@ -25,10 +25,21 @@ struct MeshDistanceResult {
   int nodes_visited = 0;
 };
 
+/// Restricts the search to another feature of a non-convex mesh than those found: a triangle counts only when
+/// the direction of its nearest points (mesh to shape, unit) makes more than acos(max_cos) with each of
+/// `directions`. In a concave corner the nearest point of each wall is such a feature; on one flat wall, or
+/// at a convex edge, the triangles' nearest points share a direction and are one feature.
+struct FeatureFilter {
+  const Eigen::Vector3d* directions = nullptr;
+  int count = 0;
+  double max_cos = 1.0;
+};
+
 /// Distance of `shape` (bounding sphere: centre_S, radius) to `mesh` placed at X_SM. Subtrees farther than
 /// `cutoff` are not searched: a mesh beyond it reports a lower bound above it (triangle -1), or +inf if empty.
+/// With a filter: the nearest of the triangles it admits (the same guarantee among them).
 MeshDistanceResult meshDistance(const SupportShape& shape, const Eigen::Vector3d& centre_S, double radius,
-                                const fcl::BVHModel<fcl::OBBRSSd>& mesh, const Eigen::Isometry3d& X_SM,
-                                double cutoff) noexcept;
+                                const fcl::BVHModel<fcl::OBBRSSd>& mesh, const Eigen::Isometry3d& X_SM, double cutoff,
+                                const FeatureFilter* filter = nullptr) noexcept;
 
 }  // namespace cdik::core::distance

@@ -28,4 +28,16 @@ PairDistanceResult pairDistance(const fcl::CollisionGeometryd& a, const Eigen::I
                                 const Eigen::Vector3d& centre_a_S, double radius_a, const fcl::CollisionGeometryd& b,
                                 const Eigen::Isometry3d& X_SB, double cutoff) noexcept;
 
+/// True when `b` is a triangle mesh (pairDistance walks its BVH): a non-convex shape, whose nearest point may
+/// be one of several (furtherMeshFeatures).
+bool isTriangleMesh(const fcl::CollisionGeometryd& b) noexcept;
+
+/// For a triangle mesh `b`: the nearest points of up to `max_features` further features within `cutoff`, each
+/// on triangles whose nearest-point direction (b to a) makes more than acos(max_cos) with `primary_direction`
+/// and with every feature found before it (nearest first). Returns how many were written to `features`.
+int furtherMeshFeatures(const fcl::CollisionGeometryd& a, const Eigen::Isometry3d& X_SA,
+                        const Eigen::Vector3d& centre_a_S, double radius_a, const fcl::CollisionGeometryd& b,
+                        const Eigen::Isometry3d& X_SB, double cutoff, const Eigen::Vector3d& primary_direction,
+                        double max_cos, PairDistanceResult* features, int max_features) noexcept;
+
 }  // namespace cdik::core::distance
