@@ -11,6 +11,11 @@ foreach(app IN ITEMS track circumnavigation table1)
   target_link_libraries(cdik-${app} PRIVATE cdik_tools CLI11::CLI11)
   install(TARGETS cdik-${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
+# cdik-measure reads OctoMap files with the octomap library itself, not with cdik's decoder.
+add_executable(cdik-measure apps/cdik_measure.cpp)
+cdik_strict_warnings(cdik-measure)
+target_link_libraries(cdik-measure PRIVATE cdik_tools CLI11::CLI11 octomap octomath)
+install(TARGETS cdik-measure RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(CDIK_BUILD_BENCHMARKS)
   add_executable(cdik_bench_cycle bench/bench_cycle.cpp)

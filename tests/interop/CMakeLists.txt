@@ -17,6 +17,7 @@ set(cdik_interop_env
   "CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>"
   "CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>"
   "CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>"
+  "CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>"
   "CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "CDIK_SHARED_DIR=${CDIK_SHARED_DIR}")
 

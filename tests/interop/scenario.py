@@ -29,6 +29,7 @@ OPERATOR = os.environ.get("CDIK_OPERATOR_EXE", "")
 LISTENER = os.environ.get("CDIK_LISTENER_EXE", "")
 CIRCUMNAVIGATION = os.environ.get("CDIK_CIRCUMNAVIGATION_EXE", "")
 BOX_OCTOMAP = os.environ.get("CDIK_BOX_OCTOMAP_EXE", "")
+MEASURE = os.environ.get("CDIK_MEASURE_EXE", "")
 PYTHON = sys.executable
 
 UR_JOINTS = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint", "wrist_2_joint",
@@ -194,7 +195,7 @@ def statuses(path):
 
 def require_executables():
     missing = [n for n, v in [("CDIK_NODE_EXE", NODE), ("CDIK_CIRCUMNAVIGATION_EXE", CIRCUMNAVIGATION),
-                              ("CDIK_BOX_OCTOMAP_EXE", BOX_OCTOMAP)] if not v]
+                              ("CDIK_BOX_OCTOMAP_EXE", BOX_OCTOMAP), ("CDIK_MEASURE_EXE", MEASURE)] if not v]
     assert not missing, f"executables not given: {missing} (run through ctest)"
 
 
@@ -253,7 +254,7 @@ def run_scenario(directory, domain, node_host, peer_host, node_profile_extra="",
                  "the node to use the map from Python (Status.map_version >= 1)", watched)
         listen_s = play_s + 3.0
         listener_args = ["--domain", d, "--duration", listen_s, "--expect-names", ",".join(UR_JOINTS),
-                         "--summary-json", directory / "listener.json"]
+                         "--summary-json", directory / "listener.json", "--csv", directory / "commands.csv"]
         if urdf_path():
             listener_args += ["--urdf", urdf_path()]
         listener = procs.python_node("listener", "command_listener.py", listener_args, peer_host,
@@ -280,9 +281,29 @@ def run_scenario(directory, domain, node_host, peer_host, node_profile_extra="",
         load = lambda name: json.loads((directory / name).read_text())  # noqa: E731
         return {"operator": load("operator.json"), "listener": load("listener.json"),
                 "parameters": load("parameters.json"), "obstacle": load("obstacle.json"),
-                "statuses": statuses(status_path), "node_log": node.output(), "changes": changes}
+                "statuses": statuses(status_path), "node_log": node.output(), "changes": changes,
+                "independent": measure_commands(directory, scene, [map_file] if map_file == box_map else [])}
     finally:
         procs.stop_all()
+
+
+def measure_commands(directory, scene, maps):
+    """The commands the listener received, measured by cdik-measure (cdik_reference against the scene and the
+    map's voxels as read by the octomap library): [(receipt time, independent obstacle distance)]. Only for the
+    box map (a map in the scene frame); [] for another."""
+    if not maps:
+        return []
+    out = directory / "independent.csv"
+    # Every 5th command: 25 Hz, the status rate (the reference takes ~20 ms a command beside the map's voxels).
+    done = subprocess.run([MEASURE, "--scene", scene, "--commands", directory / "commands.csv", "--out", out,
+                           "--every", "5", *[arg for m in maps for arg in ("--octomap", m)]],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout)
+    assert summary["uncovered_pairs"] == 0 and summary["voxels"] > 0, summary
+    with open(out) as rows:
+        next(rows)
+        return [(float(t), float(d)) for t, d, _ in (line.split(",") for line in rows)]
 
 
 def clearance_at(t, sent_at, changes):
@@ -373,8 +394,17 @@ def check_scenario(result, report, box_scenario=True):
     worst = min(tracking, key=lambda r: r["chains"][0]["min_distance"]
                 - clearance_at(r["monotonic"], sent_at, changes))
     margin = worst["chains"][0]["min_distance"] - clearance_at(worst["monotonic"], sent_at, changes)
-    report["worst min_distance - rho0 (mm)"] = round(margin * 1e3, 3)
+    report["worst min_distance - rho0 (mm), the node's own"] = round(margin * 1e3, 3)
     assert margin >= -MIN_TOLERANCE, f"min distance {worst['chains'][0]} below rho0 - {MIN_TOLERANCE} m"
+    # The same from the commands the listener received (every 5th: 25 Hz), measured by the reference (no code shared with the
+    # node's distance kernel) against the voxels of the map file.
+    independent = [(t, d) for t, d in result["independent"] if start + 0.5 <= t <= end]
+    if box_scenario:
+        assert len(independent) > 0.8 * 25 * (end - start - 0.5), f"{len(independent)} commands measured"
+        t_worst, d_worst = min(independent, key=lambda row: row[1] - clearance_at(row[0], sent_at, changes))
+        independent_margin = d_worst - clearance_at(t_worst, sent_at, changes)
+        report["worst min_distance - rho0 (mm), independent (cdik-measure)"] = round(independent_margin * 1e3, 3)
+        assert independent_margin >= -MIN_TOLERANCE, f"independent distance {d_worst} m at {t_worst} below rho0"
     closest = {r["chains"][0]["closest_pair"] for r in tracking}
     report["closest pairs"] = sorted(closest)
     if not box_scenario:
@@ -386,5 +416,9 @@ def check_scenario(result, report, box_scenario=True):
         distances = sorted(r["chains"][0]["min_distance"] for r in tracking if begin <= r["monotonic"] <= finish)
         assert distances, f"no status in [{begin}, {finish}]"
         median = distances[len(distances) // 2]
-        report[f"median min_distance at rho0 = {rho * 1e3:g} mm"] = round(median * 1e3, 3)
-        assert abs(median - rho) <= SETTLE_TOLERANCE, f"median min distance {median} m, rho0 {rho} m"
+        report[f"median min_distance at rho0 = {rho * 1e3:g} mm, the node's own"] = round(median * 1e3, 3)
+        measured = sorted(d for t, d in independent if begin <= t <= finish)
+        assert measured, f"no command measured in [{begin}, {finish}]"
+        independent_median = measured[len(measured) // 2]
+        report[f"median min_distance at rho0 = {rho * 1e3:g} mm, independent"] = round(independent_median * 1e3, 3)
+        assert abs(independent_median - rho) <= SETTLE_TOLERANCE, f"median {independent_median} m, rho0 {rho} m"

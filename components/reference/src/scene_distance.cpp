@@ -113,9 +113,12 @@ SceneReference::SceneReference(const core::SceneModel& model) {
   }
 }
 
-SceneDistance SceneReference::measure(const core::SceneModel& model, const core::Workspace& placed) const {
+SceneDistance SceneReference::measure(const core::SceneModel& model, const core::Workspace& placed,
+                                      unsigned figures) const {
   SceneDistance result;
-  result.min_obstacle_distance.assign(model.obstacles.size(), SceneDistance::kFar);
+  const bool per_obstacle = (figures & SceneDistance::kPerObstacle) != 0;
+  const bool between_chains = (figures & SceneDistance::kBetweenChains) != 0;
+  if (per_obstacle) result.min_obstacle_distance.assign(model.obstacles.size(), SceneDistance::kFar);
   struct Candidate {
     std::size_t pair;
     double bound;
@@ -151,10 +154,13 @@ SceneDistance SceneReference::measure(const core::SceneModel& model, const core:
     const std::size_t chain_b = self ? static_cast<std::size_t>(model.robot_bodies[b].chain) : chain_a;
     auto& best_a = self ? result.min_self_distance[chain_a] : result.min_distance[chain_a];
     auto& best_b = self ? result.min_self_distance[chain_b] : result.min_distance[chain_a];
-    // The figure of the pair's kind beside the chains': between chains, or to this obstacle.
-    double unused = SceneDistance::kFar;
-    double& best_kind =
-        self ? (chain_a != chain_b ? result.min_chain_distance : unused) : result.min_obstacle_distance[b];
+    // The figure of the pair's kind beside the chains', when asked for: between chains, or to this obstacle.
+    // Each starts far, so it stops the pruning for its pairs: asked for only where needed.
+    double unused = 0.0;
+    double* kind = &unused;
+    if (self && chain_a != chain_b && between_chains) kind = &result.min_chain_distance;
+    if (!self && per_obstacle) kind = &result.min_obstacle_distance[b];
+    double& best_kind = *kind;
     if (candidate.bound >= std::max({best_a, best_b, best_kind})) continue;  // cannot improve any figure
     bool covered = false;
     const Answer answer = self ? shapeDistance(robot_shapes_[a], placed.X_S_robot_geometry[a], robot_shapes_[b],
@@ -173,7 +179,7 @@ SceneDistance SceneReference::measure(const core::SceneModel& model, const core:
     if (!self && d < best_a) result.closest_pair = static_cast<int>(candidate.pair);
     best_a = std::min(best_a, d);
     best_b = std::min(best_b, d);
-    best_kind = std::min(best_kind, d);
+    if (kind != &unused) best_kind = std::min(best_kind, d);
   }
   return result;
 }

@@ -103,7 +103,7 @@ TEST(ClearanceKept, ALinkInTheCornerOfAnLShapedMeshKeepsItToBothWalls) {
     ASSERT_EQ(output.status, core::StepStatus::kOk) << "cycle " << k;
     input.q = output.q_command;
     input.qd = output.qd_command;
-    const SceneDistance measured = independent.at(output.q_command);
+    const SceneDistance measured = independent.at(output.q_command, SceneDistance::kPerObstacle);
     ASSERT_EQ(measured.uncovered_pairs, 0);
     floor_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 2];
     wall_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 1];
@@ -163,7 +163,7 @@ TEST(ClearanceKept, TwoGrippersHandedOverFaceToFaceKeepTheChainClearance) {
     ASSERT_EQ(output.status, core::StepStatus::kOk) << "cycle " << k;
     input.q = output.q_command;
     input.qd = output.qd_command;
-    const SceneDistance measured = independent.at(output.q_command);
+    const SceneDistance measured = independent.at(output.q_command, SceneDistance::kBetweenChains);
     ASSERT_EQ(measured.uncovered_pairs, 0);
     chain_last = measured.min_chain_distance;
     cycle_us.push_back(output.total_time_us);

@@ -2,11 +2,13 @@
 // with cdik's controller, in the paper's format (median +- IQR), plus the figures the paper leaves out.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 #include "cdik/core/embedded_description.hpp"
 #include "cdik/core/scene_builder.hpp"
@@ -29,6 +31,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   app.add_option("--param", overrides, "override a controller parameter: name=value (repeatable)");
   app.add_option("--speed", speed, "mean reference speed along the faces, m/s")->check(CLI::PositiveNumber);
+  std::vector<double> box_center, box_size;
+  app.add_option("--box-center", box_center, "another box: its centre x,y,z in the robot base frame, m")
+      ->delimiter(',')
+      ->expected(3);
+  app.add_option("--box-size", box_size, "another box: its edge lengths x,y,z, m")->delimiter(',')->expected(3);
+  std::string timing = "cosine";
+  app.add_option("--timing", timing, "each segment's rest-to-rest timing")
+      ->check(CLI::IsMember({"cosine", "minimum-jerk"}));
   CLI11_PARSE(app, argc, argv);
   try {
     cdik::core::SceneFile scene = cdik::core::loadSceneFile("ur10e_box");
@@ -50,17 +60,34 @@ int main(int argc, char** argv) {
       if (!problem.empty()) throw std::invalid_argument("--param: " + problem);
       cdik::core::setParameterValue(scene.config, *spec, value);
     }
-    const cdik::core::SceneModel model = cdik::core::buildScene(scene.spec);
     cdik::tools::CircumnavigationOptions reference_options;
     reference_options.linear_speed = speed;
+    reference_options.timing =
+        timing == "cosine" ? cdik::tools::SegmentTiming::kCosine : cdik::tools::SegmentTiming::kMinimumJerk;
+    std::string box = "ur10e_box";
+    if (!box_center.empty() || !box_size.empty()) {
+      // The scene's box moved and resized; the path goes around the new one.
+      auto found = std::find_if(scene.spec.obstacles.begin(), scene.spec.obstacles.end(),
+                                [](const cdik::core::ObstacleSpec& obstacle) { return obstacle.name == "box"; });
+      if (found == scene.spec.obstacles.end()) throw std::logic_error("ur10e_box has no obstacle 'box'");
+      if (!box_center.empty()) reference_options.box_center_S = Eigen::Vector3d(box_center.data());
+      if (!box_size.empty()) reference_options.box_size = Eigen::Vector3d(box_size.data());
+      found->X_SG.translation() = reference_options.box_center_S;
+      found->shape.box_size = reference_options.box_size;
+      std::ostringstream description;
+      description << "ur10e_box with the box " << reference_options.box_size.transpose() << " m at "
+                  << reference_options.box_center_S.transpose();
+      box = description.str();
+    }
+    const cdik::core::SceneModel model = cdik::core::buildScene(scene.spec);
     const auto reference = cdik::tools::makeCircumnavigation(reference_options);
     if (!out_dir.empty()) {
       std::filesystem::create_directories(out_dir);
       cdik::tools::writeTrajectoryCsv(out_dir + "/circumnavigation.csv", reference);
     }
-    std::cout << "TABLE I (cdik): obstacle circumnavigation, ur10e_box, " << meshes
+    std::cout << "TABLE I (cdik): obstacle circumnavigation, " << box << ", " << meshes
               << ", 125 Hz, T = " << scene.config.horizon << " s, reference " << reference.back().t << " s at "
-              << speed * 1e3 << " mm/s mean\n";
+              << speed * 1e3 << " mm/s mean, " << timing << " segments\n";
     // The minimum distance twice: by cdik_reference at each commanded state (independent of the controller's
     // distance kernel, the figure to trust) and as the controller reported it.
     std::cout << "CLEARANCE | e_p (mm)        | e_v (mm/s)      | angle (deg)     | min dist (mm) ref / own"

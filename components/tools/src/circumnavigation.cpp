@@ -60,9 +60,10 @@ std::vector<PoseSample> makeCircumnavigation(const CircumnavigationOptions& opti
       sample.X_ST.translation() = keys.back().p_S;
       sample.X_ST.linear() = keys.back().R_S.toRotationMatrix();
     } else {
-      // Smooth (cosine) timing inside each segment: rest-to-rest, as a careful operator moves.
+      // Rest-to-rest inside each segment, as a careful operator moves.
       const double s = (t - times[k - 1]) / (times[k] - times[k - 1]);
-      const double blend = 0.5 - 0.5 * std::cos(M_PI * s);
+      const double blend = options.timing == SegmentTiming::kCosine ? 0.5 - 0.5 * std::cos(M_PI * s)
+                                                                    : s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
       sample.X_ST.translation() = keys[k - 1].p_S + blend * (keys[k].p_S - keys[k - 1].p_S);
       sample.X_ST.linear() = keys[k - 1].R_S.slerp(blend, keys[k].R_S).toRotationMatrix();
     }

@@ -7,7 +7,8 @@ every 12 ms without a command (requested_deadline_missed), independently of this
 Checked per command: the joint names (--expect-names), every position and velocity finite, positions within the
 URDF's limits and |velocities| within its velocity limits (--urdf). Summary: commands, rate over the measured
 span, Cyclone's deadline-miss count, gaps over the deadline by receipt time and by header stamp (the node stamps
-each command with its cycle time), violations, the joint names seen.
+each command with its cycle time), violations, the joint names seen. --csv: every command's positions, which
+the scenario measures afterwards with cdik-measure (the independent distance).
 """
 import argparse
 import math
@@ -45,6 +46,7 @@ def main():
     parser.add_argument("--expect-names", default="", help="comma-separated joint names")
     parser.add_argument("--urdf", help="joint limits from this URDF")
     parser.add_argument("--summary-json")
+    parser.add_argument("--csv", help="every command's receipt time (monotonic, s) and positions, for cdik-measure")
     args = parser.parse_args()
     stop = StopFlag()
     expected = [n for n in args.expect_names.split(",") if n]
@@ -58,6 +60,7 @@ def main():
          "max_gap_stamp_ms": 0.0, "non_finite": 0, "position_limit_violations": 0, "velocity_limit_violations": 0,
          "name_mismatches": 0, "joint_names": [], "violations": [], "max_abs_velocity": 0.0}
     first = last = last_stamp = None
+    rows = []  # (receipt time, positions), written at the end
     start_wait = time.monotonic()
     misses_before = None
     while not stop.stopped:
@@ -90,6 +93,8 @@ def main():
             if not all(math.isfinite(v) for v in values):
                 s["non_finite"] += 1
                 continue
+            if args.csv:
+                rows.append((now, list(command.position)))
             for name, q, qd in zip(names, command.position, command.velocity):
                 s["max_abs_velocity"] = max(s["max_abs_velocity"], abs(qd))
                 if name not in limits:
@@ -112,6 +117,10 @@ def main():
         s["rate_hz"] = (s["commands"] - 1) / span if span > 0 else 0.0
         s["requested_deadline_missed"] = reader.get_requested_deadline_missed_status().total_count - misses_before
     s["violations"] = s["violations"][:20]
+    if args.csv:
+        with open(args.csv, "w") as out:
+            out.write(",".join(["t"] + s["joint_names"]) + "\n")
+            out.writelines(f"{t:.6f}," + ",".join(repr(q) for q in positions) + "\n" for t, positions in rows)
     log("listener", f"done: {s['commands']} commands")
     write_json(args.summary_json, s)
     return 0 if first is not None else 1

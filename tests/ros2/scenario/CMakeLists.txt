@@ -14,7 +14,9 @@ set(cdik_ros2_scenario_env
   "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>"
   # The trajectory and the box map, made by the tools the Cyclone scenario uses (tests/interop).
   "CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>"
-  "CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>")
+  "CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>"
+  # The independent distance of the commands (cdik_reference against the map's voxels).
+  "CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>")
 
 set(test_file "${CMAKE_CURRENT_SOURCE_DIR}/test_rclpy_scenario.py")
 set(cases)

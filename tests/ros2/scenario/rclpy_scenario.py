@@ -37,7 +37,8 @@ import ros2_support as ros2  # noqa: E402
 # The interop module reads the tools' paths when imported (ctest passes them); for a run by hand, the build's.
 for _variable, _tool in [("CDIK_NODE_EXE", "components/node/cdik_node"),
                          ("CDIK_CIRCUMNAVIGATION_EXE", "components/tools/cdik-circumnavigation"),
-                         ("CDIK_BOX_OCTOMAP_EXE", "tests/interop/cdik_interop_box_octomap")]:
+                         ("CDIK_BOX_OCTOMAP_EXE", "tests/interop/cdik_interop_box_octomap"),
+                         ("CDIK_MEASURE_EXE", "components/tools/cdik-measure")]:
     if not os.environ.get(_variable) and (ros2.build_dir() / _tool).is_file():
         os.environ[_variable] = str(ros2.build_dir() / _tool)
 import scenario as interop  # noqa: E402  (tests/interop/scenario.py)
@@ -165,7 +166,8 @@ def run_scenario(directory, build, rmw, domain, node_host=None, peer_host=None, 
                    watched)
         wait_until(lambda: any(r["map_version"] >= 1 for r in interop.statuses(status_path)), 60,
                    "the node to use the map from ROS 2 (Status.map_version >= 1)", watched)
-        commands = run.rclpy("command_subscriber.py", ["--summary-json", summaries["commands"]],
+        commands = run.rclpy("command_subscriber.py", ["--summary-json", summaries["commands"],
+                                                       "--csv", directory / "commands.csv"],
                              fifo_priority=interop.LISTENER_PRIORITY)
         wait_until(lambda: "first command received" in commands.output(), 30, "the first joint command",
                    watched + [commands])
@@ -220,6 +222,7 @@ def run_scenario(directory, build, rmw, domain, node_host=None, peer_host=None, 
         run.stop_all()
         result.update({name: json.loads(path.read_text()) for name, path in summaries.items()})
         result["statuses"] = interop.statuses(status_path)
+        result["independent"] = interop.measure_commands(directory, scene, [box_map])
         result["node_log"] = node.output()
         (directory / "result.json").write_text(json.dumps(result))  # for a look afterwards
         result["cycles"] = read_timing(directory / "timing.csv")
@@ -507,9 +510,18 @@ def check(result, report):
     times, values = [t for t, _ in adopted], [(None, None, v) for _, v in adopted]
     margins = [r["chains"][0]["min_distance"] - interop.clearance_at(r["monotonic"], times, values) for r in tracking]
     worst = margins.index(min(margins))
-    report["worst min_distance - rho0 (mm)"] = round(margins[worst] * 1e3, 3)
+    report["worst min_distance - rho0 (mm), the node's own"] = round(margins[worst] * 1e3, 3)
     expect(margins[worst] >= -interop.MIN_TOLERANCE,
            f"min distance {tracking[worst]['chains'][0]} below rho0 - {interop.MIN_TOLERANCE} m")
+    # The same from the commands the subscriber received (every 5th: 25 Hz), measured by the reference (cdik-measure: no code
+    # shared with the node's distance kernel) against the voxels of the map file.
+    independent = [(t, d) for t, d in result["independent"] if start + 0.5 <= t <= end]
+    if expect(len(independent) > 0.8 * 25 * (end - start - 0.5), f"{len(independent)} commands measured"):
+        independent_margins = [d - interop.clearance_at(t, times, values) for t, d in independent]
+        worst_independent = min(independent_margins)
+        report["worst min_distance - rho0 (mm), independent (cdik-measure)"] = round(worst_independent * 1e3, 3)
+        expect(worst_independent >= -interop.MIN_TOLERANCE,
+               f"independent distance {worst_independent} m below rho0 - {interop.MIN_TOLERANCE} m")
     report["closest pairs"] = sorted({r["chains"][0]["closest_pair"] for r in tracking})
     windows = zip([interop.RHO_START, *(v for _, v in adopted)], [start + 0.5, *(t + interop.SETTLE_S for t in times)],
                   [*times, end])
@@ -518,6 +530,13 @@ def check(result, report):
         if not expect(distances, f"no status in [{begin}, {finish}]"):
             continue
         median = distances[len(distances) // 2]
-        report[f"median min_distance at rho0 = {rho * 1e3:g} mm ({len(distances)} statuses)"] = round(median * 1e3, 3)
+        report[f"median min_distance at rho0 = {rho * 1e3:g} mm ({len(distances)} statuses), the node's own"] = \
+            round(median * 1e3, 3)
         expect(abs(median - rho) <= interop.SETTLE_TOLERANCE, f"median min distance {median} m at rho0 {rho} m")
+        measured = sorted(d for t, d in independent if begin <= t <= finish)
+        if expect(measured, f"no command measured in [{begin}, {finish}]"):
+            independent_median = measured[len(measured) // 2]
+            report[f"median min_distance at rho0 = {rho * 1e3:g} mm, independent"] = round(independent_median * 1e3, 3)
+            expect(abs(independent_median - rho) <= interop.SETTLE_TOLERANCE,
+                   f"independent median {independent_median} m at rho0 {rho} m")
     failures.raise_if_any()

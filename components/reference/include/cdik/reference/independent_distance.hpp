@@ -13,10 +13,10 @@ class IndependentDistance {
  public:
   explicit IndependentDistance(const core::SceneModel& model) : model_(model), reference_(model), placed_(model) {}
 
-  /// Every pair of the scene at q (static obstacles and self pairs).
-  SceneDistance at(const core::SceneVector& q) {
+  /// Every pair of the scene at q (static obstacles and self pairs); `figures`: SceneReference::measure.
+  SceneDistance at(const core::SceneVector& q, unsigned figures = SceneDistance::kPerChain) {
     core::sceneMinimumDistance(model_, placed_, q, 0.0);  // places the bodies; its own distances are not used
-    return reference_.measure(model_, placed_);
+    return reference_.measure(model_, placed_, figures);
   }
 
  private:

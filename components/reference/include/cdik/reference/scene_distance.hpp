@@ -37,11 +37,15 @@ struct SceneDistance {
   static constexpr double kFar = std::numeric_limits<double>::infinity();
   std::array<double, core::kMaxChains> min_distance;       ///< per chain, to the static obstacles
   std::array<double, core::kMaxChains> min_self_distance;  ///< per chain, to other links (same or other chain)
-  double min_chain_distance = kFar;                        ///< between links of different chains
-  std::vector<double> min_obstacle_distance;               ///< per obstacle of the model, to any link
-  int closest_pair = -1;      ///< index into SceneModel::pairs of the smallest obstacle distance
-  int uncovered_pairs = 0;    ///< pairs the reference cannot measure (see shapeDistance), left out
-  int overlapping_pairs = 0;  ///< pairs measured as overlapping (their distance counts as 0)
+  /// Figures beside the chains', on request (each prunes fewer pairs: slower).
+  static constexpr unsigned kPerChain = 0;
+  static constexpr unsigned kBetweenChains = 1;  ///< min_chain_distance
+  static constexpr unsigned kPerObstacle = 2;    ///< min_obstacle_distance
+  double min_chain_distance = kFar;              ///< between links of different chains
+  std::vector<double> min_obstacle_distance;     ///< per obstacle of the model, to any link
+  int closest_pair = -1;                         ///< index into SceneModel::pairs of the smallest obstacle distance
+  int uncovered_pairs = 0;                       ///< pairs the reference cannot measure (see shapeDistance), left out
+  int overlapping_pairs = 0;                     ///< pairs measured as overlapping (their distance counts as 0)
   SceneDistance() {
     min_distance.fill(kFar);
     min_self_distance.fill(kFar);
@@ -53,7 +57,9 @@ class SceneReference {
   explicit SceneReference(const core::SceneModel& model);
   /// Every pair of the model at the placements `placed` holds (after step() or core::sceneMinimumDistance),
   /// adjacent links of a chain excepted as the core excepts them. Bodies changed by attachShape are left out.
-  SceneDistance measure(const core::SceneModel& model, const core::Workspace& placed) const;
+  /// `figures`: SceneDistance::kBetweenChains and / or kPerObstacle beside the per-chain figures.
+  SceneDistance measure(const core::SceneModel& model, const core::Workspace& placed,
+                        unsigned figures = SceneDistance::kPerChain) const;
 
  private:
   std::vector<ReferenceShape> robot_shapes_;

@@ -12,6 +12,10 @@
 
 namespace cdik::tools {
 
+/// How each segment goes from rest to rest: 0.5 - 0.5 cos(pi s) (the Table I reference), or the
+/// minimum-jerk polynomial 10 s^3 - 15 s^4 + 6 s^5 (zero velocity and acceleration at both ends).
+enum class SegmentTiming { kCosine, kMinimumJerk };
+
 struct CircumnavigationOptions {
   Eigen::Vector3d box_center_S{0.0, -0.8, 0.0};  ///< m, the paper's box
   Eigen::Vector3d box_size{0.36, 0.24, 0.36};    ///< m
@@ -19,6 +23,7 @@ struct CircumnavigationOptions {
   double angular_speed = 0.785;                  ///< rad/s about the edges
   double dwell = 1.0;                            ///< s at rest at the start and at the end
   double sample_rate = 125.0;                    ///< Hz, the operator's sampling
+  SegmentTiming timing = SegmentTiming::kCosine;
   std::string chain = "arm";
 };
 
