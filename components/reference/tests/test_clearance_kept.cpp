@@ -63,6 +63,29 @@ struct LShape {
   core::ObstacleSpec wall() const { return boxObstacle("wall", {x0, y_back, z_bottom}, {x1, y_wall, z_top}); }
 };
 
+/// step() from q0 for `cycles` cycles towards targets_at(k); each command measured by the reference (`figures`)
+/// and handed to each(output, measured). A cycle that is not kOk ends it with a fatal failure.
+template <typename Targets, typename Each>
+void driveAndMeasure(const core::SceneModel& model, const core::ControllerConfig& config, const core::SceneVector& q0,
+                     int cycles, IndependentDistance& independent, unsigned figures, Targets&& targets_at,
+                     Each&& each) {
+  core::Workspace workspace(model);
+  core::StepInput input;
+  core::StepOutput output;
+  input.q = q0;
+  input.qd = core::SceneVector::Zero(model.total_dof);
+  for (int k = 0; k < cycles; ++k) {
+    input.targets = targets_at(k);
+    core::step(model, config, workspace, input, output);
+    ASSERT_EQ(output.status, core::StepStatus::kOk) << "cycle " << k;
+    input.q = output.q_command;
+    input.qd = output.qd_command;
+    const SceneDistance measured = independent.at(output.q_command, figures);
+    ASSERT_EQ(measured.uncovered_pairs, 0);
+    each(output, measured);
+  }
+}
+
 TEST(ClearanceKept, ALinkInTheCornerOfAnLShapedMeshKeepsItToBothWalls) {
   const LShape shape;
   core::SceneFile scene = core::loadSceneFile("ur10e_box");
@@ -83,33 +106,28 @@ TEST(ClearanceKept, ALinkInTheCornerOfAnLShapedMeshKeepsItToBothWalls) {
 
   // From the default posture (tool 12 cm above the floor, 11 cm from the wall) into the corner and beyond it,
   // in 4 s, then pressed there for 4 s.
-  core::Workspace workspace(model);
-  core::StepInput input;
-  core::StepOutput output;
-  input.q = model.chains[0].default_posture;
-  input.qd = core::SceneVector::Zero(model.total_dof);
+  const core::SceneVector q0 = model.chains[0].default_posture;
   core::ChainKinematics start;
-  core::forwardKinematics(model.chains[0], input.q.data(), start);
+  core::forwardKinematics(model.chains[0], q0.data(), start);
   const Eigen::Vector3d p_start = start.X_ST.translation();
   const Eigen::Vector3d p_beyond(p_start.x(), -0.85, 0.45);
   double floor_min = SceneDistance::kFar, wall_min = SceneDistance::kFar;
   double floor_last = 0.0, wall_last = 0.0;
-  for (int k = 0; k < 1000; ++k) {
-    const double f = std::min(1.0, k / 500.0);
-    input.targets[0].valid = true;
-    input.targets[0].X_ST = start.X_ST;
-    input.targets[0].X_ST.translation() = p_start + f * (p_beyond - p_start);
-    core::step(model, config, workspace, input, output);
-    ASSERT_EQ(output.status, core::StepStatus::kOk) << "cycle " << k;
-    input.q = output.q_command;
-    input.qd = output.qd_command;
-    const SceneDistance measured = independent.at(output.q_command, SceneDistance::kPerObstacle);
-    ASSERT_EQ(measured.uncovered_pairs, 0);
-    floor_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 2];
-    wall_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 1];
-    floor_min = std::min(floor_min, floor_last);
-    wall_min = std::min(wall_min, wall_last);
-  }
+  const auto targets_at = [&](int k) {
+    std::array<core::ChainTarget, core::kMaxChains> targets{};
+    targets[0].valid = true;
+    targets[0].X_ST = start.X_ST;
+    targets[0].X_ST.translation() = p_start + std::min(1.0, k / 500.0) * (p_beyond - p_start);
+    return targets;
+  };
+  driveAndMeasure(model, config, q0, 1000, independent, SceneDistance::kPerObstacle, targets_at,
+                  [&](const core::StepOutput&, const SceneDistance& measured) {
+                    floor_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 2];
+                    wall_last = measured.min_obstacle_distance[judge_model.obstacles.size() - 1];
+                    floor_min = std::min(floor_min, floor_last);
+                    wall_min = std::min(wall_min, wall_last);
+                  });
+  if (HasFatalFailure()) return;
   // In the corner, held by both walls at the clearance (before: by the nearest only; the other came to 8.0 mm).
   EXPECT_NEAR(floor_last, config.clearance, 1e-3);
   EXPECT_NEAR(wall_last, config.clearance, 1e-3);
@@ -149,30 +167,21 @@ TEST(ClearanceKept, TwoGrippersHandedOverFaceToFaceKeepTheChainClearance) {
   std::string why;
   const auto start = core::findCollisionFreeIk(model, config, targets_at(0.0), {}, why);
   ASSERT_TRUE(start) << why;
-  core::Workspace workspace(model);
-  core::StepInput input;
-  core::StepOutput output;
-  input.q = start->q;
-  input.qd = core::SceneVector::Zero(model.total_dof);
-  double chain_min = SceneDistance::kFar, obstacle_min = SceneDistance::kFar, chain_last = 0.0;
+  double chain_min = SceneDistance::kFar, obstacle_min = SceneDistance::kFar;
   int violations = 0, blocked_cycles = 0, max_contacts = 0;
   std::vector<double> cycle_us;
-  for (int k = 0; k < 1000; ++k) {
-    input.targets = targets_at(k * config.loopPeriod());
-    core::step(model, config, workspace, input, output);
-    ASSERT_EQ(output.status, core::StepStatus::kOk) << "cycle " << k;
-    input.q = output.q_command;
-    input.qd = output.qd_command;
-    const SceneDistance measured = independent.at(output.q_command, SceneDistance::kBetweenChains);
-    ASSERT_EQ(measured.uncovered_pairs, 0);
-    chain_last = measured.min_chain_distance;
-    cycle_us.push_back(output.total_time_us);
-    max_contacts = std::max(max_contacts, output.contact_count);
-    if (output.chains[0].condition == core::TrackingCondition::kBlocked) ++blocked_cycles;
-    chain_min = std::min(chain_min, chain_last);
-    if (chain_last < config.chain_clearance - kTolerance) ++violations;
-    for (const double d : measured.min_distance) obstacle_min = std::min(obstacle_min, d);
-  }
+  driveAndMeasure(
+      model, config, start->q, 1000, independent, SceneDistance::kBetweenChains,
+      [&](int k) { return targets_at(k * config.loopPeriod()); },
+      [&](const core::StepOutput& output, const SceneDistance& measured) {
+        cycle_us.push_back(output.total_time_us);
+        max_contacts = std::max(max_contacts, output.contact_count);
+        if (output.chains[0].condition == core::TrackingCondition::kBlocked) ++blocked_cycles;
+        chain_min = std::min(chain_min, measured.min_chain_distance);
+        if (measured.min_chain_distance < config.chain_clearance - kTolerance) ++violations;
+        for (const double d : measured.min_distance) obstacle_min = std::min(obstacle_min, d);
+      });
+  if (HasFatalFailure()) return;
   EXPECT_EQ(violations, 0) << "closest " << chain_min << " m, chain_clearance " << config.chain_clearance;
   EXPECT_GE(obstacle_min, config.clearance - kTolerance);
   EXPECT_LT(chain_min, config.chain_clearance + 1e-3) << "the grippers never met";
