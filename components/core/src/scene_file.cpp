@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -208,12 +209,32 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
   } catch (const YAML::Exception& error) {
     throw std::invalid_argument(source + ": not valid YAML: " + error.what());
   }
+  const Fields fields(
+      root, "", source,
+      {"extends", "scene_frame", "fixed_frames", "robots", "obstacles", "attached", "allowed_collisions",
+       "self_collision", "chain_collision", "attachment_slots", "parameters", "octomaps"});
+  // extends: another scene (embedded name or file) this one adds to: its robots, obstacles, attached shapes,
+  // allowed pairs and frames come first, its flags and parameters are the defaults this file overrides.
   SceneFile scene;
+  const bool extending = fields.has("extends");
+  if (extending) {
+    static thread_local int depth = 0;
+    if (depth >= 8) fields.fail("extends", "more than 8 levels of extends (a cycle?)");
+    const std::string base = fields.text("extends", "", true);
+    const std::vector<std::string> embedded = embeddedSceneNames();
+    const bool is_embedded =
+        base.rfind("embedded:", 0) == 0 || std::find(embedded.begin(), embedded.end(), base) != embedded.end();
+    ++depth;
+    try {
+      scene = loadSceneFile(is_embedded ? base : resolvePath(base, base_dir));
+    } catch (...) {
+      --depth;
+      throw;
+    }
+    --depth;
+  }
   scene.source = source;
-  const Fields fields(root, "", source,
-                      {"scene_frame", "fixed_frames", "robots", "obstacles", "attached", "allowed_collisions",
-                       "self_collision", "chain_collision", "attachment_slots", "parameters", "octomaps"});
-  scene.scene_frame = fields.text("scene_frame", "world");
+  scene.scene_frame = fields.text("scene_frame", scene.scene_frame);
   if (fields.has("fixed_frames")) {
     const YAML::Node frames = fields.node("fixed_frames");
     if (!frames.IsMap()) fields.fail("fixed_frames", "expected a mapping of frame name to pose");
@@ -222,8 +243,11 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
       scene.fixed_frames[name] = readPose(entry.second, "fixed_frames." + name, source);
     }
   }
-  const YAML::Node robots = fields.node("robots");
-  if (!robots || !robots.IsSequence() || robots.size() == 0) fields.fail("robots", "expected a non-empty list");
+  const YAML::Node robots =
+      fields.has("robots") || !extending ? fields.node("robots") : YAML::Node(YAML::NodeType::Sequence);
+  if (!robots || !robots.IsSequence() || (robots.size() == 0 && !extending)) {
+    fields.fail("robots", "expected a non-empty list");
+  }
   for (std::size_t i = 0; i < robots.size(); ++i) {
     std::vector<double> initial_q;
     ChainSpec chain = readRobot(robots[i], "robots[" + std::to_string(i) + "]", source, base_dir, initial_q);
@@ -270,8 +294,8 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
       scene.spec.allowed_collisions.emplace_back(pairs[i][0].as<std::string>(), pairs[i][1].as<std::string>());
     }
   }
-  scene.spec.self_collision = fields.flag("self_collision", true);
-  scene.spec.chain_collision = fields.flag("chain_collision", true);
+  scene.spec.self_collision = fields.flag("self_collision", scene.spec.self_collision);
+  scene.spec.chain_collision = fields.flag("chain_collision", scene.spec.chain_collision);
   scene.spec.attachment_slots = static_cast<int>(fields.number("attachment_slots", scene.spec.attachment_slots, 0, 8));
   if (fields.has("parameters")) {
     std::set<std::string> known;

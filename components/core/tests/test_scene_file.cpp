@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 #include "cdik/core/embedded_description.hpp"
 #include "cdik/core/scene_builder.hpp"
@@ -43,6 +44,40 @@ TEST(SceneFile, EmbeddedScenesLoadAndBuild) {
   const SceneModel bimanual = buildScene(loadSceneFile("bimanual_ur5").spec);
   ASSERT_EQ(bimanual.chains.size(), 2u);
   EXPECT_EQ(bimanual.chains[1].name, "right");
+}
+
+TEST(SceneFile, ExtendsAddsToAnotherScene) {
+  // An embedded scene plus one obstacle and one parameter: robots, obstacles, allowed pairs and parameters of
+  // the base come first.
+  const SceneFile base = loadSceneFile("ur10e_box");
+  const SceneFile scene = parseSceneYaml(R"(
+extends: ur10e_box
+obstacles:
+  - name: wall
+    box: [0.5, 0.1, 0.4]
+    pose: {xyz: [0.0, 0.25, 0.8]}
+parameters: {horizon: 0.3}
+)",
+                                         "wall.yaml", "");
+  ASSERT_EQ(scene.spec.chains.size(), base.spec.chains.size());
+  ASSERT_EQ(scene.spec.obstacles.size(), base.spec.obstacles.size() + 1);
+  EXPECT_EQ(scene.spec.obstacles.front().name, "box");
+  EXPECT_EQ(scene.spec.obstacles.back().name, "wall");
+  EXPECT_EQ(scene.spec.allowed_collisions, base.spec.allowed_collisions);
+  EXPECT_DOUBLE_EQ(scene.config.horizon, 0.3);
+  EXPECT_DOUBLE_EQ(scene.config.clearance, base.config.clearance);
+  EXPECT_EQ(scene.source, "wall.yaml");
+  EXPECT_NO_THROW(buildScene(scene.spec));
+  // A file that extends itself is refused, not followed forever.
+  const std::filesystem::path loop = std::filesystem::path(::testing::TempDir()) / "cdik_extends_itself.yaml";
+  std::ofstream(loop) << "extends: cdik_extends_itself.yaml\n";
+  try {
+    loadSceneFile(loop.string());
+    ADD_FAILURE() << "a cycle of extends was followed";
+  } catch (const std::exception& error) {
+    EXPECT_NE(std::string(error.what()).find("more than 8 levels of extends"), std::string::npos) << error.what();
+  }
+  EXPECT_NE(errorOf("extends: no_such_scene.yaml\n").find("no_such_scene.yaml"), std::string::npos);
 }
 
 TEST(SceneFile, MinimalSceneUsesDefaults) {

@@ -467,31 +467,12 @@ def write_trajectory(path, legs, rate=125.0):
 
 
 def ur10e_box_with(path, name, size, xyz):
-    """The embedded ur10e_box scene (as its YAML in embedded_scenes.cpp) and one more box obstacle."""
-    path.write_text(f"""scene_frame: world
-robots:
-  - name: arm
-    urdf: embedded:ur10e
-    base_link: base_link
-    tool_link: tool0
-    default_posture: [-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0]
-    acceleration_limit: 12.0
+    """The embedded ur10e_box scene and one more box obstacle (the scene file's `extends`)."""
+    path.write_text(f"""extends: ur10e_box
 obstacles:
-  - name: box
-    box: [0.36, 0.24, 0.36]
-    pose: {{xyz: [0.0, -0.8, 0.0]}}
-  - name: pedestal
-    cylinder: {{radius: 0.12, length: 0.8}}
-    pose: {{xyz: [0.0, 0.0, -0.401]}}
   - name: {name}
     box: [{size[0]}, {size[1]}, {size[2]}]
     pose: {{xyz: [{xyz[0]}, {xyz[1]}, {xyz[2]}]}}
-allowed_collisions:
-  - [arm/base_link_inertia, pedestal]
-parameters:
-  clearance: 0.010
-  horizon: 0.2
-  loop_rate: 125
 """)
     return path
 
