@@ -1,10 +1,11 @@
 // Cycle time of step() on the embedded scenes, with the operator moving along the circumnavigation
-// (ur10e_box) or a bimanual reach (bimanual_ur5). Prints Google Benchmark figures plus p50 / p99 counters
+// (ur10e_box), a bimanual reach or a hand-over (bimanual_ur5). Prints Google Benchmark figures plus p50 / p99 counters
 // of wall and CPU time, the interference-free floor, and the work per cycle.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <limits>
 #include <vector>
@@ -60,6 +61,32 @@ Scenario makeBimanual() {
     s.targets.push_back(t);
   }
   s.q0 = q;
+  return s;
+}
+
+/// The two grippers handed over face to face above the central box (as ClearanceKept.TwoGrippersHandedOver...):
+/// pushed 4 cm into each other, then wiggled; the worst case of the pairs between the chains (manifold points
+/// on gripper and wrist pairs, up to 46 contacts).
+Scenario makeBimanualHandOver() {
+  Scenario s{core::loadSceneFile("bimanual_ur5"), {}, {}, {}};
+  s.model = core::buildScene(s.scene.spec);
+  const Eigen::Matrix3d R_down = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  for (int k = 0; k < 1000; ++k) {
+    const double t = k * s.scene.config.loopPeriod();
+    const double gap = std::max(-0.04, 0.30 - 0.12 * t);
+    const double phase = t > 3.0 ? std::sin(M_PI * (t - 3.0)) : 0.0;
+    std::array<core::ChainTarget, core::kMaxChains> targets{};
+    for (int c = 0; c < 2; ++c) {
+      const double side = c == 0 ? 1.0 : -1.0;  // left at +y, right at -y
+      core::ChainTarget& target = targets[static_cast<std::size_t>(c)];
+      target.valid = true;
+      target.X_ST.linear() = Eigen::AngleAxisd(side * 0.1 * phase, Eigen::Vector3d::UnitX()) * R_down;
+      target.X_ST.translation() = Eigen::Vector3d(0.45 + side * 0.03 * phase, side * (0.5 * gap + 0.03), 0.10);
+    }
+    s.targets.push_back(targets);
+  }
+  std::string why;
+  s.q0 = core::findCollisionFreeIk(s.model, s.scene.config, s.targets.front(), {}, why).value().q;
   return s;
 }
 
@@ -142,6 +169,12 @@ void BM_StepBimanualUr5(benchmark::State& state) {
   runScenario(state, scenario);
 }
 BENCHMARK(BM_StepBimanualUr5)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
+
+void BM_StepBimanualHandOver(benchmark::State& state) {
+  static const Scenario scenario = makeBimanualHandOver();
+  runScenario(state, scenario);
+}
+BENCHMARK(BM_StepBimanualHandOver)->Unit(benchmark::kMicrosecond)->MinTime(3.0);
 
 }  // namespace
 
