@@ -275,7 +275,8 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
                                 {{"internal", StateSource::kInternal}, {"joint_states", StateSource::kJointStates}});
   config.state.timeout = state.number("timeout", config.state.timeout, 0.0, 10.0, true, "s");
 
-  const Section startup = root.child("startup", {"joint_states_wait", "ik_first_pose", "first_pose_wait", "first_poses_window"});
+  const Section startup =
+      root.child("startup", {"joint_states_wait", "ik_first_pose", "first_pose_wait", "first_poses_window"});
   config.startup.joint_states_wait =
       startup.number("joint_states_wait", config.startup.joint_states_wait, 0.0, 600.0, false, "s");
   config.startup.ik_first_pose = startup.boolean("ik_first_pose", config.startup.ik_first_pose);
