@@ -84,7 +84,9 @@ StartState chooseStartState(const StartupInputs& inputs) {
     core::FirstPoses first_poses;
     std::array<core::ChainTarget, core::kMaxChains> targets{};
     int with_target = 0;
-    auto sample = [&] {  // the newest accepted pose of every chain; true when any differs from the last sample
+    // Records the newest accepted pose of every chain when any changed; never "ready": waitFor() polls it for the
+    // whole window.
+    auto sample = [&] {
       bool changed = first_poses.empty();
       for (std::size_t c = 0; c < inputs.poses.size(); ++c) {
         Eigen::Isometry3d X_ST;
@@ -116,8 +118,7 @@ StartState chooseStartState(const StartupInputs& inputs) {
         start.from_first_pose_ik = true;
         std::string branch = ik->branch_rank == 0 ? "the branch nearest to the default posture"
                                                   : "branch " + std::to_string(ik->branch_rank + 1) +
-                                                        " by nearness "
-                                                        "to the default posture";
+                                                        " by nearness to the default posture";
         branch += " of " + std::to_string(ik->branches);
         if (ik->keeps_clearance_along_path) {
           branch += ik->branch_rank == 0 ? "" : " (the nearer ones come closer than the clearance along them)";
@@ -129,7 +130,6 @@ StartState chooseStartState(const StartupInputs& inputs) {
                        std::to_string(ik->starts_tried) + " starts, " + std::to_string(ik->solutions_found) +
                        " converged, " + std::to_string(static_cast<int>(nsToSeconds(monotonicNs() - t0) * 1e3)) +
                        " ms)";
-        start.branch_rank = ik->branch_rank;
         if (!ik->keeps_clearance_along_path) {
           spdlog::warn("no IK branch keeps every link's clearance along the first {} operator poses (best margin {} m)",
                        ik->path_poses, ik->path_margin);

@@ -24,7 +24,6 @@ struct StartState {
   /// q is the IK of the operator's first poses, not where a robot is known to be: the start-up settle may move
   /// it (startup_settle.hpp); a measured state, initial_q or the default posture stay where they are.
   bool from_first_pose_ik = false;
-  int branch_rank = -1;       ///< of the IK branch chosen (ik_search.hpp), 0: nearest to the default; -1: no IK
   double min_distance = 0.0;  ///< smallest obstacle / self distance at q, m (negative: overlapping)
 };
 
