@@ -12,6 +12,7 @@
 #include "cdik/core/distance/pair_distance.hpp"
 #include "cdik/core/distance/support_shape.hpp"
 #include "cdik/core/dynamic_obstacles.hpp"
+#include "cdik/core/target_motion.hpp"
 
 namespace cdik::core {
 namespace {
@@ -943,13 +944,16 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const ChainModel& chain = model.chains[c];
     const ChainTarget& target = input.targets[c];
-    const bool usable = target.valid && isFinitePose(target.X_ST);
+    const bool usable = target.valid && isFinitePose(target.X_ST) && target.v_S.allFinite() && target.w_S.allFinite();
     if (target.valid && !usable) status = worse(status, StepStatus::kInvalidInput);
     output.chains[c].target_valid = usable;
     if (!usable || input.hold) continue;  // holding: the CLIK velocity is zero, the OC brings the chain to rest
     // A target beyond the reach CLIK may aim at is followed to that sphere, not into the stretched posture.
+    // The aim is the target moved on by the lead: the command reaches the robot one period after the pose
+    // was sampled (target_motion.hpp).
     ChainTarget aim = target;
-    const Eigen::Vector3d p_J0Target_S = target.X_ST.translation() - ws.reach[c].p_SoJ0_S;
+    if (config.target_lead > 0.0) aim.X_ST = leadPose(target.X_ST, target.v_S, target.w_S, config.target_lead);
+    const Eigen::Vector3d p_J0Target_S = aim.X_ST.translation() - ws.reach[c].p_SoJ0_S;
     const double aim_limit = std::min(ws.reach[c].safe, ws.stall_radius[c]);
     if (p_J0Target_S.norm() > aim_limit) {
       aim.X_ST.translation() = ws.reach[c].p_SoJ0_S + p_J0Target_S * (aim_limit / p_J0Target_S.norm());

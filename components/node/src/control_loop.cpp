@@ -182,6 +182,16 @@ void ControlLoop::noteOverrun(std::int64_t start_ns, std::int64_t end_ns, std::i
   events_.push(event);
 }
 
+void ControlLoop::updateTargetVelocity(std::size_t chain, const TargetSample& newest,
+                                       core::ChainTarget& target) noexcept {
+  if (newest.sequence == seen_target_sequence_[chain]) return;  // the same sample: the same velocity
+  seen_target_sequence_[chain] = newest.sequence;
+  // By the publisher's stamps (when the operator's device sampled the pose), not by receipt: network and
+  // scheduling jitter stay out of the velocity.
+  target_velocity_[chain].add(newest.X_ST, newest.stamp_ns);
+  target_velocity_[chain].velocity(config_.max_tool_speed, config_.max_tool_angular_speed, target.v_S, target.w_S);
+}
+
 void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64_t scheduled_ns) noexcept {
   const std::int64_t cpu_start = threadCpuNs();
   const std::uint64_t cycle = cycle_.load(std::memory_order_relaxed) + 1;
@@ -215,6 +225,7 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
     core::ChainTarget& chain_target = input_.targets[static_cast<std::size_t>(c)];
     chain_target.X_ST = target.X_ST;
     chain_target.valid = fresh;
+    updateTargetVelocity(static_cast<std::size_t>(c), target, chain_target);
     any_fresh = any_fresh || fresh;
     any_target = any_target || has;
     if (has) {

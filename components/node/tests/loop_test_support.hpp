@@ -54,19 +54,22 @@ inline const Ur10eBox& ur10eBox() {
 }
 
 struct LoopFixture {
-  explicit LoopFixture(ControlLoop::Settings settings = {}, ObstacleProvider* provider = nullptr)
-      : mailbox(ur10eBox().scene.config),
+  explicit LoopFixture(ControlLoop::Settings settings = {}, ObstacleProvider* provider = nullptr,
+                       const core::ControllerConfig* config = nullptr)
+      : mailbox(config != nullptr ? *config : ur10eBox().scene.config),
         sink(ur10eBox().model.total_dof),
         loop(ur10eBox().model, settings, mailbox, inputs, provider != nullptr ? *provider : unbuilt, sink,
              ur10eBox().q_start) {}
 
-  /// An accepted pose of the arm arriving at monotonic time `at_ns`.
-  void poseArrives(const Eigen::Isometry3d& X_ST, std::int64_t at_ns) {
+  /// An accepted pose of the arm arriving at monotonic time `at_ns`, stamped `stamp_ns` by its publisher
+  /// (< 0: stamped at its arrival).
+  void poseArrives(const Eigen::Isometry3d& X_ST, std::int64_t at_ns, std::int64_t stamp_ns = -1) {
+    const std::uint64_t sequence = ++poses_accepted;  // as the intake counts them: one count for every slot buffer
     inputs.targets[0].publishWith([&](TargetSample& target) {
       target.X_ST = X_ST;
       target.received_ns = at_ns;
-      target.stamp_ns = at_ns;
-      ++target.sequence;
+      target.stamp_ns = stamp_ns < 0 ? at_ns : stamp_ns;
+      target.sequence = sequence;
     });
   }
 
@@ -75,6 +78,7 @@ struct LoopFixture {
     return loop.snapshots().front();
   }
 
+  std::uint64_t poses_accepted = 0;
   ConfigMailbox mailbox;
   LoopInputs inputs;
   UnbuiltObstaclePipeline unbuilt;

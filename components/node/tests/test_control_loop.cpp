@@ -1,6 +1,6 @@
 // The loop's safety behaviour on the real motion core, with a synthetic clock: tracking, the hold after one
 // missed deadline (hold_timeout) and the resume, the final zero-velocity command, runtime config adoption,
-// stale joint states and the obstacle seam (a stale map with on_stale: hold).
+// stale joint states, the obstacle seam (a stale map with on_stale: hold) and the target's velocity (the lead).
 #include <gtest/gtest.h>
 
 #include "loop_test_support.hpp"
@@ -67,6 +67,34 @@ TEST(ControlLoop, TracksHoldsAfterOneDeadlineAndResumes) {
   f.loop.runCycle(now, CycleTrigger::kTimer, now);
   EXPECT_EQ(f.snapshot().state, NodeState::kTracking);
   EXPECT_GT(f.sink.last_qd.cwiseAbs().maxCoeff(), 1e-6);
+}
+
+/// The last command of a loop after 50 cycles of a pose moving at 10 cm/s (0.8 mm a cycle) up from the path's
+/// start, its samples stamped `stamp_step_ns` apart by their publisher, arriving 1 ms before each cycle or, with
+/// `jittered_arrival`, 0-3 ms before it.
+core::SceneVector commandAfterARamp(double target_lead, std::int64_t stamp_step_ns, bool jittered_arrival) {
+  core::ControllerConfig config = ur10eBox().scene.config;
+  config.target_lead = target_lead;
+  LoopFixture f({}, nullptr, &config);
+  std::int64_t now = kStart;
+  for (int k = 0; k < 50; ++k, now += kPeriod) {
+    Eigen::Isometry3d X_ST = ur10eBox().path.front().X_ST;
+    X_ST.translation().z() += 0.0008 * k;
+    const std::int64_t early = jittered_arrival ? (k * 7 % 4) * 1'000'000 : 1'000'000;
+    f.poseArrives(X_ST, now - early, kStart + k * stamp_step_ns);
+    f.loop.runCycle(now, CycleTrigger::kTimer, now);
+  }
+  return f.sink.last_q;
+}
+
+TEST(ControlLoop, TheTargetVelocityComesFromThePosesStamps) {
+  const core::SceneVector led = commandAfterARamp(0.008, kPeriod, false);
+  const core::SceneVector not_led = commandAfterARamp(0.0, kPeriod, false);
+  EXPECT_GT((led - not_led).norm(), 1e-5) << "the lead should move the command on";
+  // By the stamps, not by the arrivals: the same velocity, bit for bit, whatever the network did.
+  EXPECT_EQ(commandAfterARamp(0.008, kPeriod, true), led);
+  // Stamps further apart than kMaxTargetSampleInterval (a paused or reconnected operator) give no velocity.
+  EXPECT_EQ(commandAfterARamp(0.008, 60'000'000, false), not_led);
 }
 
 TEST(ControlLoop, FinalCommandHasZeroVelocityAtTheLastPosition) {

@@ -50,7 +50,7 @@ CONTROLLER_PARAMETERS = [
     "clearance", "self_clearance", "chain_clearance", "detection_margin", "loop_rate", "horizon", "position_gain",
     "orientation_gain", "max_tool_speed", "max_tool_angular_speed", "nullspace_gain", "baumgarte_beta",
     "pgs_max_iterations", "pgs_tolerance", "damping", "metric_orientation_length", "metric_inertia_weight",
-    "velocity_scaling", "acceleration_scaling", "hold_timeout", "obstacle_timeout",
+    "velocity_scaling", "acceleration_scaling", "target_lead", "hold_timeout", "obstacle_timeout",
 ]
 ALL_PARAMETERS = CONTROLLER_PARAMETERS + ["robots", "topics"]
 NODE_TOPICS = ["/arm/target_pose", "/octomap_binary", "/cdik/joint_command", "/cdik/status"]

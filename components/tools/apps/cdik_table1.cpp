@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   std::string timing = "cosine";
   app.add_option("--timing", timing, "each segment's rest-to-rest timing")
       ->check(CLI::IsMember({"cosine", "minimum-jerk"}));
+  double stamp_jitter = 0.0;
+  app.add_option("--stamp-jitter", stamp_jitter,
+                 "s: standard deviation of a noise on the stamps the target's velocity is estimated from")
+      ->check(CLI::Range(0.0, 0.01));
   CLI11_PARSE(app, argc, argv);
   try {
     cdik::core::SceneFile scene = cdik::core::loadSceneFile("ur10e_box");
@@ -105,21 +109,20 @@ int main(int argc, char** argv) {
         cdik::tools::writeTrackHeader(tracked, model);
       }
       std::size_t cursor = 0;
-      cdik::tools::runTracker(model, config, reference, cdik::tools::TrackerOptions{},
-                              [&](const cdik::tools::TrackedRow& row) {
-                                while (cursor + 1 < reference.size() && reference[cursor + 1].t <= row.t + 1e-12)
-                                  ++cursor;
-                                cdik::tools::TrackingPoint point;
-                                point.t = row.t;
-                                point.X_ST_reference = reference[cursor].X_ST;
-                                point.X_ST_achieved = row.output->X_ST_command[0];
-                                point.min_distance = row.output->chains[0].min_distance;
-                                point.independent_min_distance = independent.at(row.output->q_command).min_distance[0];
-                                points.push_back(point);
-                                cycle_us.push_back(row.output->total_time_us);
-                                if (tracked.is_open())
-                                  writeTrackRow(tracked, model, row, point.independent_min_distance);
-                              });
+      cdik::tools::TrackerOptions tracker_options;
+      tracker_options.stamp_jitter = stamp_jitter;
+      cdik::tools::runTracker(model, config, reference, tracker_options, [&](const cdik::tools::TrackedRow& row) {
+        while (cursor + 1 < reference.size() && reference[cursor + 1].t <= row.t + 1e-12) ++cursor;
+        cdik::tools::TrackingPoint point;
+        point.t = row.t;
+        point.X_ST_reference = reference[cursor].X_ST;
+        point.X_ST_achieved = row.output->X_ST_command[0];
+        point.min_distance = row.output->chains[0].min_distance;
+        point.independent_min_distance = independent.at(row.output->q_command).min_distance[0];
+        points.push_back(point);
+        cycle_us.push_back(row.output->total_time_us);
+        if (tracked.is_open()) writeTrackRow(tracked, model, row, point.independent_min_distance);
+      });
       const auto metrics = cdik::tools::computeTrackingMetrics(points);
       std::sort(cycle_us.begin(), cycle_us.end());
       const double p50 = cycle_us[cycle_us.size() / 2];

@@ -15,7 +15,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"cdik-track: run cdik's control loop offline on a sampled trajectory"};
   std::string scene_name = "ur10e_box", trajectory_path, out_path;
-  double clearance = -1.0, settle = 2.0, first_poses_window = 0.5;
+  double clearance = -1.0, settle = 2.0, first_poses_window = 0.5, stamp_jitter = 0.0;
   std::vector<double> initial_q;
   app.add_option("--scene", scene_name, "scene file or embedded scene name (ur10e_box, bimanual_ur5)");
   app.add_option("--trajectory", trajectory_path, "input CSV: t,chain,x,y,z,qx,qy,qz,qw")->required();
@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("--first-poses-window", first_poses_window,
                  "s of first samples the start IK's branch keeps every link's clearance along (0: the first alone)")
       ->check(CLI::Range(0.0, 30.0));
+  app.add_option("--stamp-jitter", stamp_jitter,
+                 "s: standard deviation of a noise on the stamps the target's velocity is estimated from")
+      ->check(CLI::Range(0.0, 0.01));
   app.add_option("--initial-q", initial_q, "start joint positions of the whole scene, rad (else a collision-free IK)")
       ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
     cdik::tools::TrackerOptions options;
     options.settle = settle;
     options.first_poses_window = first_poses_window;
+    options.stamp_jitter = stamp_jitter;
     if (!initial_q.empty())
       options.initial_q =
           Eigen::Map<const Eigen::VectorXd>(initial_q.data(), static_cast<Eigen::Index>(initial_q.size()));

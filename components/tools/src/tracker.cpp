@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 #include "cdik/core/ik_search.hpp"
+#include "cdik/core/target_motion.hpp"
 
 namespace cdik::tools {
 
@@ -74,6 +76,15 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
   input.dynamic_obstacles = options.dynamic_obstacles;
   core::StepOutput output;
   std::vector<std::size_t> cursor(chain_count, 0);
+  // The stamps the velocity is estimated from: the samples' times, with the jitter of options.stamp_jitter.
+  std::vector<double> stamps(samples.size());
+  std::vector<core::TargetVelocityEstimator> velocity(chain_count);
+  std::vector<std::size_t> seen(chain_count, samples.size());  // the sample each chain's velocity has last taken
+  std::mt19937 jitter_random(12);
+  std::normal_distribution<double> jitter(0.0, options.stamp_jitter > 0.0 ? options.stamp_jitter : 1.0);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    stamps[i] = samples[i].t + (options.stamp_jitter > 0.0 ? jitter(jitter_random) : 0.0);
+  }
   const long settle_cycles = static_cast<long>(std::llround(options.settle / dt));
   const long run_cycles = static_cast<long>(std::floor(end_time / dt + 1e-9)) + 1;
   for (long k = -settle_cycles; k < run_cycles; ++k) {
@@ -82,8 +93,16 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
       if (by_chain[c].empty()) continue;
       // The latest sample with time <= now (the first one before it starts).
       while (cursor[c] + 1 < by_chain[c].size() && samples[by_chain[c][cursor[c] + 1]].t <= t + 1e-12) ++cursor[c];
+      const std::size_t latest_index = by_chain[c][cursor[c]];
       input.targets[c].valid = true;
-      input.targets[c].X_ST = samples[by_chain[c][cursor[c]]].X_ST;
+      input.targets[c].X_ST = samples[latest_index].X_ST;
+      // The velocity as the node takes it: from the samples seen so far, by their stamps.
+      if (samples[latest_index].t <= t + 1e-12 && latest_index != seen[c]) {
+        seen[c] = latest_index;
+        velocity[c].add(samples[latest_index].X_ST, std::llround(stamps[latest_index] * 1e9));
+        velocity[c].velocity(config.max_tool_speed, config.max_tool_angular_speed, input.targets[c].v_S,
+                             input.targets[c].w_S);
+      }
     }
     const core::StepStatus status = core::step(model, config, workspace, input, output);
     input.q = output.q_command;

@@ -30,6 +30,7 @@ struct ControllerConfig {
   double metric_inertia_weight = 1e-3;  ///< epsilon of the CDS metric J^T J + epsilon M, in m^2/(kg m^2).
   double velocity_scaling = 1.0;        ///< fraction of the URDF velocity limits the command may use.
   double acceleration_scaling = 1.0;    ///< fraction of the acceleration limits the command may use.
+  double target_lead = 0.008;           ///< CLIK aims this far ahead along the target velocity, in s.
   double hold_timeout = 0.012;          ///< no operator pose for this long -> hold, in s.
   double obstacle_timeout = 1.0;        ///< an obstacle map older than this is stale, in s (0: never).
 

@@ -50,6 +50,10 @@ const char* toString(StepStatus status);
 struct ChainTarget {
   Eigen::Isometry3d X_ST = Eigen::Isometry3d::Identity();
   bool valid = false;  ///< false: no target (the chain holds)
+  /// The target's velocity in S (m/s of its origin, rad/s), e.g. from the operator's samples
+  /// (target_motion.hpp); zero when unknown. CLIK aims at X_ST moved on by config.target_lead along it.
+  Eigen::Vector3d v_S = Eigen::Vector3d::Zero();
+  Eigen::Vector3d w_S = Eigen::Vector3d::Zero();
 };
 
 struct StepInput {

@@ -17,6 +17,7 @@
 #include <cstdint>
 
 #include "cdik/core/motion_core.hpp"
+#include "cdik/core/target_motion.hpp"
 #include "cdik/node/config_mailbox.hpp"
 #include "cdik/node/event_ring.hpp"
 #include "cdik/node/latency_histogram.hpp"
@@ -194,6 +195,8 @@ class ControlLoop {
   void runTimer(const std::atomic<bool>& stop) noexcept;
   void runPoseTriggered(const std::atomic<bool>& stop) noexcept;
   void noteOverrun(std::int64_t start_ns, std::int64_t end_ns, std::int64_t scheduled_ns) noexcept;
+  /// The chain's target velocity, with its newest sample (zero until it has two).
+  void updateTargetVelocity(std::size_t chain, const TargetSample& newest, core::ChainTarget& target) noexcept;
 
   const core::SceneModel& model_;
   Settings settings_;
@@ -211,6 +214,10 @@ class ControlLoop {
   core::SceneVector qd_command_;
   core::SceneVector qd_zero_;
   std::array<bool, core::kMaxChains> has_target_{};
+  /// Per chain, the recent samples the loop has seen: the target's velocity comes from them, by their stamps
+  /// (core/target_motion.hpp).
+  std::array<core::TargetVelocityEstimator, core::kMaxChains> target_velocity_{};
+  std::array<std::uint64_t, core::kMaxChains> seen_target_sequence_{};
   std::int64_t newest_target_stamp_ns_ = 0;
 
   std::atomic<std::uint64_t> cycle_{0};

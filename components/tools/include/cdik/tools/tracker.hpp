@@ -18,6 +18,9 @@ struct TrackerOptions {
   /// s: the IK branch keeps every link's clearance along the samples of this long (as the node's
   /// startup.first_poses_window, core/ik_search.hpp); 0: the first sample alone
   double first_poses_window = 0.5;
+  /// s: standard deviation of a noise added to the samples' stamps where the target's velocity is estimated from
+  /// them (the positions stay sampled at their true times): a device whose stamps jitter. 0: exact stamps.
+  double stamp_jitter = 0.0;
   double end_time = -1.0;                                          ///< s; < 0: the last sample's time
   const core::DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
 };
