@@ -9,6 +9,7 @@ namespace {
 
 constexpr double kPositionTolerance = 1e-9;          // rad (m)
 constexpr double kVelocityRelativeTolerance = 1e-9;  // of the scaled limit
+constexpr double kAccelerationTolerance = 1e-6;      // rad/s^2: (qd_command - qd) / dt rounds at 1e-16 / dt
 
 }  // namespace
 
@@ -26,10 +27,12 @@ const char* toString(CommandProblem problem) {
   return "unknown";
 }
 
-CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& config, const SceneVector& q_command,
-                              const SceneVector& qd_command, const SceneVector& qdd_command) noexcept {
+CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& config, double dt, const SceneVector& q,
+                              const SceneVector& qd, const SceneVector& q_command, const SceneVector& qd_command,
+                              const SceneVector& qdd_command, bool check_acceleration) noexcept {
   const int n = model.total_dof;
   if (q_command.size() != n || qd_command.size() != n || qdd_command.size() != n) return CommandProblem::kNotFinite;
+  if (q.size() != n || qd.size() != n) return CommandProblem::kNotFinite;
   if (!q_command.allFinite() || !qd_command.allFinite() || !qdd_command.allFinite()) return CommandProblem::kNotFinite;
   for (const ChainModel& chain : model.chains) {
     for (int i = 0; i < chain.dof(); ++i) {
@@ -41,6 +44,14 @@ CommandProblem commandProblem(const SceneModel& model, const ControllerConfig& c
       }
       const double speed_limit = joint.velocity_max * config.velocity_scaling;
       if (std::abs(qd_command[j]) > speed_limit * (1.0 + kVelocityRelativeTolerance)) {
+        return CommandProblem::kOutsideLimits;
+      }
+      // The acceleration the command asks of the state, and the one it states, both within the limit.
+      if (!check_acceleration) continue;
+      const double acceleration_limit = joint.acceleration_max * config.acceleration_scaling;
+      const double asked = (qd_command[j] - qd[j]) / dt;
+      if (std::abs(asked) > acceleration_limit * (1.0 + kVelocityRelativeTolerance) + kAccelerationTolerance ||
+          std::abs(qdd_command[j]) > acceleration_limit * (1.0 + kVelocityRelativeTolerance) + kAccelerationTolerance) {
         return CommandProblem::kOutsideLimits;
       }
     }

@@ -633,36 +633,190 @@ void optimalControl(const SceneModel& model, const ControllerConfig& config, dou
   }
 }
 
-/// Safety projection of the command: the optimal controller lags the CDS prediction, so the velocity it
-/// commands may still close a contact faster than eq. (2) allows. The same Baumgarte bound is imposed on the
-/// commanded velocity, J_N qd_cmd >= -beta C / T, by one more LCP on the same Delassus matrix (no new
-/// distance query): qd_cmd += W^-1 J_N^T mu. Inactive (mu = 0) whenever the command already complies.
+/// The joint velocities a command may have this cycle, from the state (q, qd): within one cycle's change at the
+/// acceleration limits, the velocity limits and what keeps q + dt qd_command within the position limits (all
+/// with the scalings). Where they exclude each other the position limits win, then the acceleration limits
+/// (a state faster than a lowered velocity limit slows down at the acceleration limit, it does not jump).
+void commandVelocityBox(const SceneModel& model, const ControllerConfig& config, double dt, const SceneVector& q,
+                        const SceneVector& qd, bool with_acceleration, SceneVector& lo, SceneVector& hi) {
+  for (const ChainModel& chain : model.chains) {
+    for (int i = 0; i < chain.dof(); ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      const int j = chain.dof_offset + i;
+      const double change = with_acceleration ? joint.acceleration_max * config.acceleration_scaling * dt
+                                              : std::numeric_limits<double>::infinity();
+      const double speed = joint.velocity_max * config.velocity_scaling;
+      double low = std::max(qd[j] - change, -speed);
+      double high = std::min(qd[j] + change, speed);
+      if (low > high) low = high = qd[j] > speed ? qd[j] - change : qd[j] + change;
+      const double position_low = (joint.position_min - q[j]) / dt;
+      const double position_high = (joint.position_max - q[j]) / dt;
+      if (low > position_high) {
+        low = high = position_high;
+      } else if (high < position_low) {
+        low = high = position_low;
+      } else {
+        low = std::max(low, position_low);
+        high = std::min(high, position_high);
+      }
+      lo[j] = low;
+      hi[j] = high;
+    }
+  }
+}
+
+/// rad/s: a joint this far outside its box gets a row of its own in the next round of the projection.
+constexpr double kBoxRowTolerance = 1e-12;
+/// A joint row's own regularisation, relative: small, since its bias (this times W^-1_jj mu) lands on the
+/// joint's limit, and the wrist joints' W^-1_jj is large; enough to keep the direct solve of PGS definite.
+constexpr double kBoxRowRegularisation = 1e-9;
+/// Rounds of the projection: each adds the rows of the joints the previous one left outside their box.
+constexpr int kBoxRounds = 8;
+
+/// The projection's LCP: the s contact rows (the CDS's regularised Delassus block) and the joint rows of
+/// ws.box_row_*: row r is sign e_j, so its column of W^-1 J^T is sign W^-1 e_j (its chain's block), its entry
+/// against contact k sign (W^-1 J_N^T)(j, k), against joint row r' sign sign' W^-1(j, j').
+void buildProjectionRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
+                         const SceneVector& x_free) {
+  const int s = ws.contact_count;
+  const int N = model.total_dof;
+  const int m = s + ws.box_rows;
+  ws.G_command.resize(m, m);
+  ws.Winv_Jt_command.resize(N, m);
+  ws.eta_command.resize(m);
+  ws.G_command.topLeftCorner(s, s) = ws.G;
+  // The command's contact rows are kept to the PGS tolerance by the gate: the CDS's regularisation (a bias of
+  // kDelassusRegularisation G_kk mu_k, large where joint rows push back) is taken down to kBoxRowRegularisation.
+  for (int k = 0; k < s; ++k) {
+    ws.G_command(k, k) *= (1.0 + kBoxRowRegularisation) / (1.0 + kDelassusRegularisation);
+  }
+  ws.Winv_Jt_command.leftCols(s) = ws.Winv_JNt;
+  for (int k = 0; k < s; ++k) {
+    ws.eta_command[k] = -config.baumgarte_beta * ws.row_violation[k] / config.horizon - ws.J_N.row(k).dot(x_free);
+  }
+  const auto chainOf = [&](int j) {
+    std::size_t c = 0;
+    while (j >= model.chains[c].dof_offset + model.chains[c].dof()) ++c;
+    return c;
+  };
+  for (int r = 0; r < ws.box_rows; ++r) {
+    const int j = ws.box_row_joint[static_cast<std::size_t>(r)];
+    const double sign = ws.box_row_sign[static_cast<std::size_t>(r)];
+    const std::size_t c = chainOf(j);
+    const int o = model.chains[c].dof_offset;
+    const int n = model.chains[c].dof();
+    const int row = s + r;
+    ws.Winv_Jt_command.col(row).setZero();
+    ws.Winv_Jt_command.col(row).segment(o, n) = sign * ws.metric_inverse[c].col(j - o);
+    for (int k = 0; k < s; ++k) ws.G_command(row, k) = ws.G_command(k, row) = sign * ws.Winv_JNt(j, k);
+    for (int r2 = 0; r2 < ws.box_rows; ++r2) {
+      const int j2 = ws.box_row_joint[static_cast<std::size_t>(r2)];
+      const bool same_chain = j2 >= o && j2 < o + n;
+      ws.G_command(row, s + r2) =
+          same_chain ? sign * ws.box_row_sign[static_cast<std::size_t>(r2)] * ws.metric_inverse[c](j - o, j2 - o) : 0.0;
+    }
+    ws.G_command(row, row) *= 1.0 + kBoxRowRegularisation;
+    const double bound = sign > 0.0 ? ws.qd_box_lo[j] : ws.qd_box_hi[j];
+    ws.eta_command[row] = sign * (bound - x_free[j]);
+  }
+}
+
+/// Whether qd_command keeps every collected contact's bound, J_N qd >= -beta C / T, to the PGS tolerance (the
+/// command gate's own test, contactBoundProblem).
+bool keepsContactBounds(const ControllerConfig& config, const Workspace& ws, int s, const SceneVector& qd_command) {
+  for (int k = 0; k < s; ++k) {
+    const double bound = -config.baumgarte_beta * ws.row_violation[k] / config.horizon;
+    if (!(ws.J_N.row(k).dot(qd_command) >= bound - config.pgs_tolerance)) return false;
+  }
+  return true;
+}
+
+/// The projection's LCP over the s contacts and, round by round, the joints x leaves outside ws.qd_box_*;
+/// x = x_free + W^-1 J^T mu on return, the box not yet imposed.
+PgsResult solveProjection(const SceneModel& model, const ControllerConfig& config, Workspace& ws, int s,
+                          const SceneVector& x_free, SceneVector& x) {
+  const int N = model.total_dof;
+  PgsResult pgs;
+  ws.box_rows = 0;
+  ws.mu.setZero(s);
+  for (int round = 0; round < kBoxRounds; ++round) {
+    buildProjectionRows(model, config, ws, x_free);
+    pgs = solveLcpPgs(ws.G_command, ws.eta_command, config.pgs_max_iterations, config.pgs_tolerance, ws.mu,
+                      &ws.pgs_scratch);
+    x.noalias() = x_free + ws.Winv_Jt_command * ws.mu;
+    // The joints this left outside their box become rows (sign qd_j >= sign bound) of the next round.
+    const int rows_before = ws.box_rows;
+    for (int j = 0; j < N && s + ws.box_rows < kMaxConstraintRows; ++j) {
+      const bool below = x[j] < ws.qd_box_lo[j] - kBoxRowTolerance;
+      const bool above = x[j] > ws.qd_box_hi[j] + kBoxRowTolerance;
+      if (!below && !above) continue;
+      const double sign = below ? 1.0 : -1.0;
+      bool has_row = false;  // a joint may have a row for each side of its box
+      for (int r = 0; r < ws.box_rows; ++r) {
+        has_row = has_row || (ws.box_row_joint[static_cast<std::size_t>(r)] == j &&
+                              ws.box_row_sign[static_cast<std::size_t>(r)] == sign);
+      }
+      if (has_row) continue;
+      ws.box_row_joint[static_cast<std::size_t>(ws.box_rows)] = j;
+      ws.box_row_sign[static_cast<std::size_t>(ws.box_rows)] = sign;
+      ++ws.box_rows;
+    }
+    if (ws.box_rows == rows_before) break;
+    ws.mu.conservativeResize(s + ws.box_rows);  // the rows so far keep their multipliers as the warm start
+    ws.mu.tail(ws.box_rows - rows_before).setZero();
+  }
+  return pgs;
+}
+
+/// Safety projection of the command (issue 12, point 3): the optimal controller lags the CDS prediction, so the
+/// velocity it commands may still close a contact faster than eq. (2) allows, and its velocity limiting may
+/// change a joint by more than the acceleration limits allow in a cycle. The command becomes the nearest, in the
+/// CDS metric W, to the optimal controller's that satisfies both: J_N qd_cmd >= -beta C / T on every collected
+/// contact and qd_cmd within this cycle's box (commandVelocityBox), qd_cmd = qd_oc + W^-1 J^T mu over the
+/// contact rows and the rows of the joints whose box binds, by PGS on the same Delassus rows (no new distance
+/// query). Inactive (mu = 0) whenever the command already complies.
+///
+/// When no command within the acceleration limits keeps the contacts (a link that closes too fast to be
+/// stopped in one cycle at them: the Baumgarte bound asks beta / T of the closing speed as deceleration), the
+/// clearance comes first: the projection is solved again within the velocity and position limits alone and
+/// `acceleration_exceeded` is set (StepStatus::kAccelerationExceeded). The velocity and position box is always
+/// hard.
 PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config, Workspace& ws, double dt,
-                         const SceneVector& q, StepOutput& output) {
+                         const SceneVector& q, const SceneVector& qd, bool with_contacts, StepOutput& output,
+                         bool& acceleration_exceeded) {
   PgsResult pgs;
   pgs.converged = true;
-  const int s = ws.contact_count;
-  if (s == 0) return pgs;
-  const ContactVector JN_qd = ws.J_N * output.qd_command;
-  ws.mu.resize(s);
-  bool needed = false;
-  for (int k = 0; k < s; ++k) {
-    ws.eta[k] = -config.baumgarte_beta * ws.row_violation[k] / config.horizon - JN_qd[k];
-    needed = needed || ws.eta[k] > 0.0;
-    ws.mu[k] = 0.0;
+  acceleration_exceeded = false;
+  const int N = model.total_dof;
+  const int s = with_contacts ? ws.contact_count : 0;
+  SceneVector& x = output.qd_command;
+  commandVelocityBox(model, config, dt, q, qd, true, ws.qd_box_lo, ws.qd_box_hi);
+  bool needed = !keepsContactBounds(config, ws, s, x);
+  for (int j = 0; j < N && !needed; ++j) needed = x[j] < ws.qd_box_lo[j] || x[j] > ws.qd_box_hi[j];
+  if (needed && s > 0) {
+    const SceneVector x_free = x;
+    for (std::size_t c = 0; c < model.chains.size(); ++c) {
+      const int n = model.chains[c].dof();
+      ws.metric_inverse[c] = ws.metric_factor[c].solve(ChainMatrix::Identity(n, n));
+    }
+    pgs = solveProjection(model, config, ws, s, x_free, x);
+    for (int j = 0; j < N; ++j) x[j] = std::clamp(x[j], ws.qd_box_lo[j], ws.qd_box_hi[j]);
+    if (!keepsContactBounds(config, ws, s, x)) {
+      commandVelocityBox(model, config, dt, q, qd, false, ws.qd_box_lo, ws.qd_box_hi);
+      pgs = solveProjection(model, config, ws, s, x_free, x);
+      acceleration_exceeded = true;
+    }
   }
-  if (!needed) return pgs;
-  pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.mu, &ws.pgs_scratch);
-  output.qd_command.noalias() += ws.Winv_JNt * ws.mu;
+  // The box is hard; positions follow from the velocities (within the position limits by the box).
   for (const ChainModel& chain : model.chains) {
-    limitChainVelocity(chain, config.velocity_scaling, output.qd_command.data() + chain.dof_offset);
     for (int i = 0; i < chain.dof(); ++i) {
       const int j = chain.dof_offset + i;
       const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
-      output.q_command[j] = std::clamp(q[j] + dt * output.qd_command[j], joint.position_min, joint.position_max);
-      output.qd_command[j] = (output.q_command[j] - q[j]) / dt;  // a clamped position: the velocity that reaches it
+      x[j] = std::clamp(x[j], ws.qd_box_lo[j], ws.qd_box_hi[j]);
+      output.q_command[j] = std::clamp(q[j] + dt * x[j], joint.position_min, joint.position_max);
     }
   }
+  output.qdd_command = (x - qd) / dt;
   return pgs;
 }
 
@@ -762,7 +916,8 @@ StepStatus commandStatus(CommandProblem problem) {
 }
 
 StepStatus worse(StepStatus a, StepStatus b) {
-  // Order of severity: a refused command > invalid input > penetration > overflow > not converged > ok.
+  // Order of severity: a refused command > invalid input > penetration > acceleration exceeded > overflow > not
+  // converged > ok.
   auto rank = [](StepStatus s) {
     switch (s) {
       case StepStatus::kCommandNotFinite:
@@ -772,8 +927,10 @@ StepStatus worse(StepStatus a, StepStatus b) {
       case StepStatus::kCommandOutsideLimits:
         return 7;
       case StepStatus::kInvalidInput:
-        return 4;
+        return 5;
       case StepStatus::kPenetration:
+        return 4;
+      case StepStatus::kAccelerationExceeded:
         return 3;
       case StepStatus::kContactOverflow:
         return 2;
@@ -801,6 +958,8 @@ const char* toString(StepStatus status) {
       return "contact overflow";
     case StepStatus::kSolverNotConverged:
       return "solver not converged";
+    case StepStatus::kAccelerationExceeded:
+      return "acceleration limits exceeded to keep the clearance (a link closing faster than they can stop)";
     case StepStatus::kCommandNotFinite:
       return "command not finite: decelerating from the last good command";
     case StepStatus::kCommandOutsideLimits:
@@ -846,6 +1005,14 @@ Workspace::Workspace(const SceneModel& model)
   eta.setZero(kMaxConstraintRows);
   lambda.setZero(kMaxConstraintRows);
   mu.setZero(kMaxConstraintRows);
+  qd_box_lo.setZero(model.total_dof);
+  qd_box_hi.setZero(model.total_dof);
+  for (std::size_t c = 0; c < model.chains.size(); ++c) {
+    metric_inverse[c].setZero(model.chains[c].dof(), model.chains[c].dof());
+  }
+  Winv_Jt_command.setZero(model.total_dof, kMaxConstraintRows);
+  G_command.setZero(kMaxConstraintRows, kMaxConstraintRows);
+  eta_command.setZero(kMaxConstraintRows);
   row_violation.setZero(kMaxConstraintRows);
   last_good_q_command.setZero(model.total_dof);
   last_good_qd_command.setZero(model.total_dof);
@@ -992,13 +1159,15 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
 
   // 3. Optimal controller towards {q(X+), 0}, then symplectic Euler.
   optimalControl(model, config, dt, q, qd, output);
-  if (metric_ok && constrained) {
-    const PgsResult safety = projectCommand(model, config, ws, dt, q, output);
-    output.safety_pgs = safety;
-    if (!safety.converged) status = worse(status, StepStatus::kSolverNotConverged);
-  }
-  // 4. The command gate: a command that is not finite or breaks a limit is never returned.
-  CommandProblem problem = commandProblem(model, config, output.q_command, output.qd_command, output.qdd_command);
+  bool acceleration_exceeded = false;
+  output.safety_pgs =
+      projectCommand(model, config, ws, dt, q, qd, metric_ok && constrained, output, acceleration_exceeded);
+  if (!output.safety_pgs.converged) status = worse(status, StepStatus::kSolverNotConverged);
+  if (acceleration_exceeded) status = worse(status, StepStatus::kAccelerationExceeded);
+  // 4. The command gate: a command that is not finite or breaks a limit is never returned (the acceleration
+  // limits not where the projection had to exceed them to keep the clearance).
+  CommandProblem problem = commandProblem(model, config, dt, q, qd, output.q_command, output.qd_command,
+                                          output.qdd_command, !acceleration_exceeded);
   if (problem == CommandProblem::kNone && constrained && metric_ok) {
     problem = contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count, output.qd_command);
   }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include "cdik/core/embedded_description.hpp"
@@ -109,6 +110,12 @@ int main(int argc, char** argv) {
         cdik::tools::writeTrackHeader(tracked, model);
       }
       std::size_t cursor = 0;
+      // Per step status, the cycles; and, from consecutive commands (not from the controller's report), the cycles
+      // whose velocity change exceeds a joint's acceleration limit.
+      std::map<std::string, long> statuses;
+      long over_acceleration = 0;
+      double worst_acceleration_ratio = 0.0;
+      cdik::core::SceneVector qd_previous;
       cdik::tools::TrackerOptions tracker_options;
       tracker_options.stamp_jitter = stamp_jitter;
       cdik::tools::runTracker(model, config, reference, tracker_options, [&](const cdik::tools::TrackedRow& row) {
@@ -121,6 +128,22 @@ int main(int argc, char** argv) {
         point.independent_min_distance = independent.at(row.output->q_command).min_distance[0];
         points.push_back(point);
         cycle_us.push_back(row.output->total_time_us);
+        ++statuses[cdik::core::toString(row.output->status)];
+        if (qd_previous.size() == row.output->qd_command.size()) {
+          double ratio = 0.0;
+          for (const auto& chain : model.chains) {
+            for (int i = 0; i < chain.dof(); ++i) {
+              const int j = chain.dof_offset + i;
+              const double limit =
+                  chain.joints[static_cast<std::size_t>(i)].acceleration_max * config.acceleration_scaling;
+              ratio =
+                  std::max(ratio, std::abs(row.output->qd_command[j] - qd_previous[j]) / (config.loopPeriod() * limit));
+            }
+          }
+          worst_acceleration_ratio = std::max(worst_acceleration_ratio, ratio);
+          if (ratio > 1.0 + 1e-9) ++over_acceleration;
+        }
+        qd_previous = row.output->qd_command;
         if (tracked.is_open()) writeTrackRow(tracked, model, row, point.independent_min_distance);
       });
       const auto metrics = cdik::tools::computeTrackingMetrics(points);
@@ -134,6 +157,10 @@ int main(int argc, char** argv) {
                 << " +- " << std::setw(5) << metrics.angular_error_deg.iqr << " | " << std::setw(13)
                 << metrics.independent_min_distance_mm << " / " << std::setw(5) << metrics.min_distance_mm << " | "
                 << std::setprecision(1) << p50 << " / " << p99 << "\n";
+      std::cout << "          cycles by status:";
+      for (const auto& [status, count] : statuses) std::cout << " " << status << " " << count << ";";
+      std::cout << " over an acceleration limit (from consecutive commands): " << over_acceleration << ", worst "
+                << std::setprecision(3) << worst_acceleration_ratio << " x the limit\n";
     }
     std::cout << "(paper, Table I: 5 +- 1.1, 9.8 +- 0.3, 15 +- 1.2 mm; e_v 0.3 +- 2.2, 0.5 +- 4.7, 0.9 +- 7.1 mm/s)\n";
   } catch (const std::exception& error) {

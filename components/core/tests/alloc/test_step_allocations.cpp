@@ -60,6 +60,7 @@ struct Exercised {
   long contact_cycles = 0;
   long mesh_feature_cycles = 0;    ///< with a further feature of a mesh obstacle (Contact::feature > probes)
   long chain_manifold_cycles = 0;  ///< with a manifold point of a pair between chains
+  long box_row_cycles = 0;         ///< whose safety projection had rows for joints' acceleration boxes
 };
 
 /// Runs `cycles` cycles of a scene along a target path; returns the heap allocations counted during them.
@@ -96,6 +97,7 @@ long allocationsOver(const SceneModel& model, const ControllerConfig& config, co
     }
     exercised.mesh_feature_cycles += mesh_feature ? 1 : 0;
     exercised.chain_manifold_cycles += chain_manifold ? 1 : 0;
+    exercised.box_row_cycles += ws.box_rows > 0 ? 1 : 0;
   }
   g_counting = false;
   return g_allocations.load();
@@ -143,6 +145,14 @@ void expectNoAllocationPressingOnTheBox(bool box_as_mesh) {
     EXPECT_GT(exercised.mesh_feature_cycles, 0) << "... and a mesh's further features";
   }
   EXPECT_EQ(allocations, 0) << "step() allocated " << allocations << " times in 10,000 cycles";
+  if (box_as_mesh) return;
+  // At a fifth of the acceleration limits the safety projection also has rows for joints' boxes (and, where
+  // the contacts ask more, solves again within the velocity limits alone).
+  ControllerConfig slow = scene.config;
+  slow.acceleration_scaling = 0.2;
+  const long slow_allocations = allocationsOver(model, slow, start->q, path, 10000, exercised);
+  EXPECT_GT(exercised.box_row_cycles, 0) << "the test must exercise the projection's joint rows";
+  EXPECT_EQ(slow_allocations, 0) << "step() allocated " << slow_allocations << " times in 10,000 cycles";
 }
 
 TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {

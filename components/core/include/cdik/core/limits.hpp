@@ -11,7 +11,9 @@ inline constexpr int kMaxJointsPerChain = 12;  ///< actuated joints of one chain
 inline constexpr int kMaxDof = 24;             ///< actuated joints of the whole scene
 inline constexpr int kMaxContacts = 96;        ///< contacts (pairs within clearance + margin) in one cycle
 /// Rows of the constrained dynamics: the contacts.
-inline constexpr int kMaxConstraintRows = kMaxContacts;
+/// Rows of one LCP: the contacts, and in the command's projection also the rows of the joints whose velocity box
+/// binds (at most one per side of a joint).
+inline constexpr int kMaxConstraintRows = kMaxContacts + kMaxDof;  // a DelassusMatrix within Eigen's stack limit
 
 /// Joint-space vector of the whole scene (all chains stacked in chain order): rad or m per joint.
 using SceneVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDof, 1>;

@@ -38,9 +38,12 @@ enum class StepStatus : std::uint8_t {
   kPenetration,         ///< some pair overlapped; it is being pushed out (signed distance)
   kContactOverflow,     ///< more than kMaxContacts contacts: the closest were kept
   kSolverNotConverged,  ///< PGS hit its iteration cap; its best iterate was used
+  /// No command within the acceleration limits keeps the collected contacts' bounds: the clearance came first,
+  /// the command exceeds the acceleration limits (within the velocity and position limits).
+  kAccelerationExceeded,
   /// The command gate (command_gate.hpp) refused the computed command; the robot decelerates from the last good one.
   kCommandNotFinite,      ///< ... because it was not finite
-  kCommandOutsideLimits,  ///< ... because it broke a joint position or velocity limit
+  kCommandOutsideLimits,  ///< ... because it broke a joint position, velocity or acceleration limit
   kCommandClosesContact,  ///< ... because it closed a contact faster than eq. (2) allows
 };
 
@@ -157,7 +160,19 @@ class Workspace {
   DelassusMatrix G;
   ContactVector eta;
   ContactVector lambda;
-  ContactVector mu;        ///< multipliers of the command's safety projection
+  ContactVector mu;  ///< multipliers of the command's safety projection (contact rows, then joint rows)
+  /// The command's projection (issue 12, point 3): this cycle's joint velocity box (acceleration, velocity and
+  /// position limits with the scalings, rad/s), the rows of the joints whose box binds (joint, +1 lower / -1
+  /// upper), W^-1 of each chain, and the LCP over the contacts and those rows.
+  SceneVector qd_box_lo;
+  SceneVector qd_box_hi;
+  std::array<int, 2 * kMaxDof> box_row_joint{};
+  std::array<double, 2 * kMaxDof> box_row_sign{};
+  int box_rows = 0;
+  std::array<ChainMatrix, kMaxChains> metric_inverse;
+  SceneByContact Winv_Jt_command;
+  DelassusMatrix G_command;
+  ContactVector eta_command;
   PgsScratch pgs_scratch;  ///< the active-set refinement of both LCP solves
   std::array<ChainMatrix, kMaxChains> metric;
   std::array<Eigen::LLT<ChainMatrix>, kMaxChains> metric_factor;
