@@ -526,10 +526,54 @@ void addContactRow(const SceneModel& model, Workspace& ws, int row, int body, co
   for (int i = 0; i < chain.dof(); ++i) ws.J_N(row, chain.dof_offset + i) += sign * normal.dot(Jv.col(i));
 }
 
-/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates. Writes q(X+) into q_predicted.
+/// The chain of a scene joint, and its model.
+std::size_t chainOf(const SceneModel& model, int scene_joint) {
+  std::size_t c = 0;
+  while (c + 1 < model.chains.size() && scene_joint >= model.chains[c].dof_offset + model.chains[c].dof()) ++c;
+  return c;
+}
+const JointModel& jointOf(const SceneModel& model, int scene_joint) {
+  const ChainModel& chain = model.chains[chainOf(model, scene_joint)];
+  return chain.joints[static_cast<std::size_t>(scene_joint - chain.dof_offset)];
+}
+
+/// Proximal passes of the constrained dynamics when a limit row pushes back (solveConstrainedDynamics).
+constexpr int kLimitProximalPasses = 4;
+/// A limit row's own regularisation, relative (the contacts' is kDelassusRegularisation).
+constexpr double kLimitRowRegularisation = 1e-9;
+
+/// rad (m): a joint this close to a limit gets its row whatever its velocity.
+constexpr double kLimitBand = 0.01;
+
+/// The joint-limit rows of the constrained dynamics: a joint that could reach a position limit within one
+/// horizon (at the larger of its velocity and the CLIK's, plus kLimitBand) gets a unilateral row on its nearer
+/// limit, C = the gap to it, with the contacts' Baumgarte law (J qd >= -beta C / T). Solved with the contacts,
+/// a limit never undoes a collision correction: the LCP finds the correction that respects both.
+void collectLimitRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws, const SceneVector& q,
+                      const SceneVector& qd, const SceneVector& qd_desired) {
+  ws.limit_row_count = 0;
+  for (const ChainModel& chain : model.chains) {
+    for (int i = 0; i < chain.dof(); ++i) {
+      const JointModel& joint = chain.joints[static_cast<std::size_t>(i)];
+      if (!std::isfinite(joint.position_min) || !std::isfinite(joint.position_max)) continue;  // continuous
+      const int j = chain.dof_offset + i;
+      const double travel = config.horizon * std::max(std::abs(qd[j]), std::abs(qd_desired[j])) + kLimitBand;
+      const double below = q[j] - joint.position_min;
+      const double above = joint.position_max - q[j];
+      if (std::min(below, above) > travel || ws.contact_count + ws.limit_row_count >= kMaxConstraintRows) continue;
+      const auto row = static_cast<std::size_t>(ws.limit_row_count++);
+      ws.limit_joint[row] = j;
+      ws.limit_side[row] = below <= above ? 1.0 : -1.0;
+    }
+  }
+}
+
+/// The constrained dynamics solve, eqs. (2)-(6), in joint coordinates, over the contacts and the joint-limit
+/// rows. Writes q(X+) into q_predicted.
 PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
                                    const SceneVector& q, const SceneVector& qd_desired, StepOutput& output) {
-  const int s = ws.contact_count;
+  const int contacts = ws.contact_count;
+  const int s = contacts + ws.limit_row_count;
   const int N = model.total_dof;
   const double T = config.horizon;
   output.q_predicted = q + T * qd_desired;
@@ -542,11 +586,18 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   PointJacobian Jv(3, kMaxJointsPerChain);
   ws.J_N.setZero(s, N);
   ws.row_violation.resize(s);
-  for (int k = 0; k < s; ++k) {
+  for (int k = 0; k < contacts; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     addContactRow(model, ws, k, contact.body_a, contact.p_SoA_S, contact.normal_S, 1.0, Jv);
     if (contact.body_b >= 0) addContactRow(model, ws, k, contact.body_b, contact.p_SoB_S, contact.normal_S, -1.0, Jv);
     ws.row_violation[k] = contact.distance - contact.clearance;
+  }
+  for (int r = 0; r < ws.limit_row_count; ++r) {
+    const int j = ws.limit_joint[static_cast<std::size_t>(r)];
+    const double side = ws.limit_side[static_cast<std::size_t>(r)];
+    const JointModel& joint = jointOf(model, j);
+    ws.J_N(contacts + r, j) = side;  // d/dt (q - q_min) = qd; d/dt (q_max - q) = -qd
+    ws.row_violation[contacts + r] = side > 0.0 ? q[j] - joint.position_min : joint.position_max - q[j];
   }
   // W^-1 J_N^T, chain block by chain block (W is block diagonal).
   ws.Winv_JNt.resize(N, s);
@@ -565,21 +616,51 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   // Contacts of one manifold are redundant (G is singular there) and PGS then crawls; a relative diagonal
   // regularisation (constraint force mixing) makes the solution unique at a cost of 1e-3 of each multiplier's
   // own effect.
-  for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + kDelassusRegularisation;
+  // A limit row is never redundant with another; its bias would land on the limit: it gets almost none.
+  for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + (k < contacts ? kDelassusRegularisation : kLimitRowRegularisation);
   // eta of eq. (4): (-beta C / T - J_N V) / T, with C = d - rho_0 measured now and V the CLIK velocity.
   ws.eta.resize(s);
   ws.lambda.resize(s);
   const ContactVector JN_V = ws.J_N * qd_desired;
   for (int k = 0; k < s; ++k) {
     ws.eta[k] = (-config.baumgarte_beta * ws.row_violation[k] / T - JN_V[k]) / T;
-    ws.lambda[k] = 0.0;  // a contact of a pair starts from its pair's last multiplier
-    if (ws.contacts[static_cast<std::size_t>(k)].pair >= 0) {
+    ws.lambda[k] = 0.0;  // a contact of a pair starts from its pair's last multiplier, a limit row cold
+    if (k < contacts && ws.contacts[static_cast<std::size_t>(k)].pair >= 0) {
       ws.lambda[k] = ws.lambda_by_pair[warmStartSlot(ws.contacts[static_cast<std::size_t>(k)])];
     }
   }
   pgs = solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda, &ws.pgs_scratch);
+  // A limit row that pushes back makes the contacts' multipliers large, and their regularisation's bias
+  // (kDelassusRegularisation G_kk lambda_k) millimetres. A few proximal passes take it out: the solve again with
+  // eta + that bias, warm started, whose fixed point solves the unregularised LCP. Only then, and at most
+  // kLimitProximalPasses: a bounded cost, near a limit only.
+  bool limit_active = false;
+  for (int r = 0; r < ws.limit_row_count; ++r) limit_active = limit_active || ws.lambda[contacts + r] > 0.0;
+  if (limit_active) {
+    ws.eta_command = ws.eta;  // the eta of eq. (4), kept while the passes shift ws.eta (fixed capacity)
+    for (int pass = 0; pass < kLimitProximalPasses; ++pass) {
+      double moved = 0.0;
+      for (int k = 0; k < contacts; ++k) {
+        const double bias = kDelassusRegularisation / (1.0 + kDelassusRegularisation) * ws.G(k, k) * ws.lambda[k];
+        moved = std::max(moved, std::abs(ws.eta_command[k] + bias - ws.eta[k]));
+        ws.eta[k] = ws.eta_command[k] + bias;
+      }
+      if (!(moved > 0.1 * config.pgs_tolerance)) break;
+      const PgsResult again =
+          solveLcpPgs(ws.G, ws.eta, config.pgs_max_iterations, config.pgs_tolerance, ws.lambda, &ws.pgs_scratch);
+      pgs.iterations += again.iterations;
+      pgs.converged = again.converged;
+      pgs.residual = again.residual;
+    }
+    ws.eta = ws.eta_command;
+  }
   std::fill(ws.lambda_by_pair.begin(), ws.lambda_by_pair.end(), 0.0);
-  for (int k = 0; k < s; ++k) {
+  for (int r = 0; r < ws.limit_row_count; ++r) {
+    if (ws.lambda[contacts + r] > 0.0) {
+      output.chains[chainOf(model, ws.limit_joint[static_cast<std::size_t>(r)])].constraints_active = true;
+    }
+  }
+  for (int k = 0; k < contacts; ++k) {
     const Contact& contact = ws.contacts[static_cast<std::size_t>(k)];
     if (contact.pair >= 0) ws.lambda_by_pair[warmStartSlot(contact)] = ws.lambda[k];
     if (ws.lambda[k] > 0.0) {
@@ -676,9 +757,8 @@ constexpr int kBoxRounds = 8;
 /// The projection's LCP: the s contact rows (the CDS's regularised Delassus block) and the joint rows of
 /// ws.box_row_*: row r is sign e_j, so its column of W^-1 J^T is sign W^-1 e_j (its chain's block), its entry
 /// against contact k sign (W^-1 J_N^T)(j, k), against joint row r' sign sign' W^-1(j, j').
-void buildProjectionRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws,
+void buildProjectionRows(const SceneModel& model, const ControllerConfig& config, Workspace& ws, int s,
                          const SceneVector& x_free) {
-  const int s = ws.contact_count;
   const int N = model.total_dof;
   const int m = s + ws.box_rows;
   ws.G_command.resize(m, m);
@@ -687,22 +767,17 @@ void buildProjectionRows(const SceneModel& model, const ControllerConfig& config
   ws.G_command.topLeftCorner(s, s) = ws.G;
   // The command's contact rows are kept to the PGS tolerance by the gate: the CDS's regularisation (a bias of
   // kDelassusRegularisation G_kk mu_k, large where joint rows push back) is taken down to kBoxRowRegularisation.
-  for (int k = 0; k < s; ++k) {
+  for (int k = 0; k < std::min(s, ws.contact_count); ++k) {
     ws.G_command(k, k) *= (1.0 + kBoxRowRegularisation) / (1.0 + kDelassusRegularisation);
   }
   ws.Winv_Jt_command.leftCols(s) = ws.Winv_JNt;
   for (int k = 0; k < s; ++k) {
     ws.eta_command[k] = -config.baumgarte_beta * ws.row_violation[k] / config.horizon - ws.J_N.row(k).dot(x_free);
   }
-  const auto chainOf = [&](int j) {
-    std::size_t c = 0;
-    while (j >= model.chains[c].dof_offset + model.chains[c].dof()) ++c;
-    return c;
-  };
   for (int r = 0; r < ws.box_rows; ++r) {
     const int j = ws.box_row_joint[static_cast<std::size_t>(r)];
     const double sign = ws.box_row_sign[static_cast<std::size_t>(r)];
-    const std::size_t c = chainOf(j);
+    const std::size_t c = chainOf(model, j);
     const int o = model.chains[c].dof_offset;
     const int n = model.chains[c].dof();
     const int row = s + r;
@@ -740,7 +815,7 @@ PgsResult solveProjection(const SceneModel& model, const ControllerConfig& confi
   ws.box_rows = 0;
   ws.mu.setZero(s);
   for (int round = 0; round < kBoxRounds; ++round) {
-    buildProjectionRows(model, config, ws, x_free);
+    buildProjectionRows(model, config, ws, s, x_free);
     pgs = solveLcpPgs(ws.G_command, ws.eta_command, config.pgs_max_iterations, config.pgs_tolerance, ws.mu,
                       &ws.pgs_scratch);
     x.noalias() = x_free + ws.Winv_Jt_command * ws.mu;
@@ -788,7 +863,7 @@ PgsResult projectCommand(const SceneModel& model, const ControllerConfig& config
   pgs.converged = true;
   acceleration_exceeded = false;
   const int N = model.total_dof;
-  const int s = with_contacts ? ws.contact_count : 0;
+  const int s = with_contacts ? ws.contact_count + ws.limit_row_count : 0;  // the CDS's rows
   SceneVector& x = output.qd_command;
   commandVelocityBox(model, config, dt, q, qd, true, ws.qd_box_lo, ws.qd_box_hi);
   bool needed = !keepsContactBounds(config, ws, s, x);
@@ -959,7 +1034,7 @@ const char* toString(StepStatus status) {
     case StepStatus::kSolverNotConverged:
       return "solver not converged";
     case StepStatus::kAccelerationExceeded:
-      return "acceleration limits exceeded to keep the clearance (a link closing faster than they can stop)";
+      return "acceleration limits exceeded to keep the clearance or a joint limit (closing faster than they can stop)";
     case StepStatus::kCommandNotFinite:
       return "command not finite: decelerating from the last good command";
     case StepStatus::kCommandOutsideLimits:
@@ -1139,7 +1214,8 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   const CollisionScan scan = scanContacts(model, config, ws, input.dynamic_obstacles, 0.0, output);
   if (scan.penetration) status = worse(status, StepStatus::kPenetration);
   if (scan.overflow) status = worse(status, StepStatus::kContactOverflow);
-  const bool constrained = ws.contact_count > 0;
+  collectLimitRows(model, config, ws, q, qd, ws.qd_desired);
+  const bool constrained = ws.contact_count + ws.limit_row_count > 0;
   bool metric_ok = true;
   if (constrained) {
     for (std::size_t c = 0; c < model.chains.size(); ++c)
@@ -1169,7 +1245,8 @@ StepStatus step(const SceneModel& model, const ControllerConfig& config, Workspa
   CommandProblem problem = commandProblem(model, config, dt, q, qd, output.q_command, output.qd_command,
                                           output.qdd_command, !acceleration_exceeded);
   if (problem == CommandProblem::kNone && constrained && metric_ok) {
-    problem = contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count, output.qd_command);
+    problem =
+        contactBoundProblem(config, ws.J_N, ws.row_violation, ws.contact_count + ws.limit_row_count, output.qd_command);
   }
   if (problem != CommandProblem::kNone) {
     status = worse(status, commandStatus(problem));

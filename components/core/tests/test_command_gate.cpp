@@ -199,16 +199,21 @@ TEST(CommandGateInjected, PgsIterationCapDecelerates) {
   expectDeceleration(f, f.scene.model, capped, StepStatus::kCommandClosesContact);
 }
 
-TEST(CommandGateInjected, AJointTooFastAtItsPositionLimitDecelerates) {
+TEST(CommandGateInjected, AJointTooFastAtItsPositionLimitStopsThereAndSaysSo) {
   // In free space (no target: holding), a state with the shoulder pan 0.1 mrad short of its limit at 1 rad/s:
-  // stopping at the limit asks 125 rad/s^2 of a joint limited to 12.
+  // stopping at the limit asks 125 rad/s^2 of a joint limited to 12. The limit row comes first (never a command
+  // past the limit), reported as exceeding the acceleration limits.
   Pressing f;
   f.input.targets[0].valid = false;
   f.run(f.scene.model, f.scene.scene.config, 2);
   const JointModel& joint = f.scene.model.chains[0].joints[0];
   f.input.q[0] = joint.position_max - 1e-4;
   f.input.qd[0] = 1.0;
-  expectDeceleration(f, f.scene.model, f.scene.scene.config, StepStatus::kCommandOutsideLimits);
+  EXPECT_EQ(step(f.scene.model, f.scene.scene.config, f.ws, f.input, f.output), StepStatus::kAccelerationExceeded);
+  EXPECT_GT(f.ws.limit_row_count, 0);
+  EXPECT_LE(f.output.q_command[0], joint.position_max);
+  EXPECT_GE(f.output.q_command[0], f.input.q[0]);
+  EXPECT_LE(std::abs(f.output.qd_command[0]), joint.velocity_max);
 }
 
 }  // namespace injected
@@ -294,8 +299,9 @@ TEST(CommandGate, AContactTheAccelerationLimitsCannotKeepComesFirst) {
                            f.output.qdd_command),
             CommandProblem::kOutsideLimits)
       << "the command should exceed the acceleration limits";
-  EXPECT_STREQ(toString(StepStatus::kAccelerationExceeded),
-               "acceleration limits exceeded to keep the clearance (a link closing faster than they can stop)");
+  EXPECT_STREQ(
+      toString(StepStatus::kAccelerationExceeded),
+      "acceleration limits exceeded to keep the clearance or a joint limit (closing faster than they can stop)");
 }
 
 }  // namespace

@@ -61,6 +61,7 @@ struct Exercised {
   long mesh_feature_cycles = 0;    ///< with a further feature of a mesh obstacle (Contact::feature > probes)
   long chain_manifold_cycles = 0;  ///< with a manifold point of a pair between chains
   long box_row_cycles = 0;         ///< whose safety projection had rows for joints' acceleration boxes
+  long limit_push_cycles = 0;      ///< whose constrained dynamics had a joint-limit row pushing back
 };
 
 /// Runs `cycles` cycles of a scene along a target path; returns the heap allocations counted during them.
@@ -98,6 +99,9 @@ long allocationsOver(const SceneModel& model, const ControllerConfig& config, co
     exercised.mesh_feature_cycles += mesh_feature ? 1 : 0;
     exercised.chain_manifold_cycles += chain_manifold ? 1 : 0;
     exercised.box_row_cycles += ws.box_rows > 0 ? 1 : 0;
+    bool limit_push = false;
+    for (int r = 0; r < ws.limit_row_count; ++r) limit_push = limit_push || ws.lambda[ws.contact_count + r] > 0.0;
+    exercised.limit_push_cycles += limit_push ? 1 : 0;
   }
   g_counting = false;
   return g_allocations.load();
@@ -153,6 +157,13 @@ void expectNoAllocationPressingOnTheBox(bool box_as_mesh) {
   const long slow_allocations = allocationsOver(model, slow, start->q, path, 10000, exercised);
   EXPECT_GT(exercised.box_row_cycles, 0) << "the test must exercise the projection's joint rows";
   EXPECT_EQ(slow_allocations, 0) << "step() allocated " << slow_allocations << " times in 10,000 cycles";
+  // The shoulder pan limited to 3 cm of the slide: joint-limit rows that push back, with their proximal passes.
+  SceneModel limited = model;
+  limited.chains[0].joints[0].position_min = start->q[0] - 0.05;
+  limited.chains[0].joints[0].position_max = start->q[0] + 0.05;
+  const long limited_allocations = allocationsOver(limited, scene.config, start->q, path, 10000, exercised);
+  EXPECT_GT(exercised.limit_push_cycles, 0) << "the test must exercise the limit rows";
+  EXPECT_EQ(limited_allocations, 0) << "step() allocated " << limited_allocations << " times in 10,000 cycles";
 }
 
 TEST(StepAllocations, NoHeapAllocationOver10000CyclesWithContacts) {

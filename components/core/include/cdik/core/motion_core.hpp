@@ -154,7 +154,12 @@ class Workspace {
   std::vector<double> lambda_by_pair;  ///< warm start of PGS, by pair and manifold slot
   std::array<Contact, kMaxContacts> contacts;
   int contact_count = 0;
-  ContactVector row_violation;  ///< C - rho_0 of every contact row, m
+  /// Joint-limit rows of the constrained dynamics (issue 12, point 4), after the contacts' rows in J_N: scene
+  /// joint and side (+1: its lower limit, -1: its upper), row_violation the gap to that limit (rad, m).
+  int limit_row_count = 0;
+  std::array<int, kMaxDof> limit_joint{};
+  std::array<double, kMaxDof> limit_side{};
+  ContactVector row_violation;  ///< C - rho_0 of every contact row (m), then each limit row's gap (rad, m)
   ContactJacobian J_N;
   SceneByContact Winv_JNt;
   DelassusMatrix G;
