@@ -539,8 +539,11 @@ const JointModel& jointOf(const SceneModel& model, int scene_joint) {
 
 /// Proximal passes of the constrained dynamics when a limit row pushes back (solveConstrainedDynamics).
 constexpr int kLimitProximalPasses = 4;
-/// A limit row's own regularisation, relative (the contacts' is kDelassusRegularisation).
-constexpr double kLimitRowRegularisation = 1e-9;
+/// The relative regularisation of a row on one joint (a limit row of the constrained dynamics, a box row of the
+/// command's projection): small, since its bias (this times W^-1_jj times its multiplier) lands on the joint's
+/// limit and the wrist joints' W^-1_jj is large; enough to keep PGS's direct solve definite. (The contacts' is
+/// kDelassusRegularisation.)
+constexpr double kJointRowRegularisation = 1e-9;
 
 /// rad (m): a joint this close to a limit gets its row whatever its velocity.
 constexpr double kLimitBand = 0.01;
@@ -617,7 +620,7 @@ PgsResult solveConstrainedDynamics(const SceneModel& model, const ControllerConf
   // regularisation (constraint force mixing) makes the solution unique at a cost of 1e-3 of each multiplier's
   // own effect.
   // A limit row is never redundant with another; its bias would land on the limit: it gets almost none.
-  for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + (k < contacts ? kDelassusRegularisation : kLimitRowRegularisation);
+  for (int k = 0; k < s; ++k) ws.G(k, k) *= 1.0 + (k < contacts ? kDelassusRegularisation : kJointRowRegularisation);
   // eta of eq. (4): (-beta C / T - J_N V) / T, with C = d - rho_0 measured now and V the CLIK velocity.
   ws.eta.resize(s);
   ws.lambda.resize(s);
@@ -748,9 +751,6 @@ void commandVelocityBox(const SceneModel& model, const ControllerConfig& config,
 
 /// rad/s: a joint this far outside its box gets a row of its own in the next round of the projection.
 constexpr double kBoxRowTolerance = 1e-12;
-/// A joint row's own regularisation, relative: small, since its bias (this times W^-1_jj mu) lands on the
-/// joint's limit, and the wrist joints' W^-1_jj is large; enough to keep the direct solve of PGS definite.
-constexpr double kBoxRowRegularisation = 1e-9;
 /// Rounds of the projection: each adds the rows of the joints the previous one left outside their box.
 constexpr int kBoxRounds = 8;
 
@@ -766,9 +766,9 @@ void buildProjectionRows(const SceneModel& model, const ControllerConfig& config
   ws.eta_command.resize(m);
   ws.G_command.topLeftCorner(s, s) = ws.G;
   // The command's contact rows are kept to the PGS tolerance by the gate: the CDS's regularisation (a bias of
-  // kDelassusRegularisation G_kk mu_k, large where joint rows push back) is taken down to kBoxRowRegularisation.
+  // kDelassusRegularisation G_kk mu_k, large where joint rows push back) is taken down to kJointRowRegularisation.
   for (int k = 0; k < std::min(s, ws.contact_count); ++k) {
-    ws.G_command(k, k) *= (1.0 + kBoxRowRegularisation) / (1.0 + kDelassusRegularisation);
+    ws.G_command(k, k) *= (1.0 + kJointRowRegularisation) / (1.0 + kDelassusRegularisation);
   }
   ws.Winv_Jt_command.leftCols(s) = ws.Winv_JNt;
   for (int k = 0; k < s; ++k) {
@@ -790,7 +790,7 @@ void buildProjectionRows(const SceneModel& model, const ControllerConfig& config
       ws.G_command(row, s + r2) =
           same_chain ? sign * ws.box_row_sign[static_cast<std::size_t>(r2)] * ws.metric_inverse[c](j - o, j2 - o) : 0.0;
     }
-    ws.G_command(row, row) *= 1.0 + kBoxRowRegularisation;
+    ws.G_command(row, row) *= 1.0 + kJointRowRegularisation;
     const double bound = sign > 0.0 ? ws.qd_box_lo[j] : ws.qd_box_hi[j];
     ws.eta_command[row] = sign * (bound - x_free[j]);
   }
