@@ -51,11 +51,13 @@ TEST_INDEX = {
 
 
 def domain_for(name):
-    """A domain id (10..119) from this process and the test: distinct across parallel test processes. The
-    node's tests own 10..159 (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the
-    endpoint test); 160-189 are the parameters component's, 190-229 the interop tests', 9 the latency bench's
-    smoke test."""
-    return 10 + (os.getpid() * 13 + TEST_INDEX.get(name, 13)) % 110
+    """The test's own DDS domain id (10..119, one per test in TEST_INDEX): ctest runs the cases in parallel, and
+    two that shared a domain would take each other's poses and commands (a domain from the pid once did: a
+    pose-triggered node commanded at 292 Hz on the poses of two operators). The node's tests own 10..159
+    (120..129: its allocation test, 130..135: the parameter node tests, 136..159: the endpoint test); 160-189 are
+    the parameters component's, 190-229 the interop tests', 9 the latency bench's smoke test."""
+    assert name in TEST_INDEX, f"{name}: give it its own index in TEST_INDEX (its DDS domain)"
+    return 10 + TEST_INDEX[name]
 
 
 @pytest.fixture
