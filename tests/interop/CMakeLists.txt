@@ -11,6 +11,12 @@ cdik_strict_warnings(cdik_interop_box_octomap)
 target_include_directories(cdik_interop_box_octomap PRIVATE "${PROJECT_SOURCE_DIR}/components/obstacles/tests")
 target_link_libraries(cdik_interop_box_octomap PRIVATE cdik_obstacles CLI11::CLI11)
 
+# The scenarios' witness of host stalls (a top-priority thread per CPU timing its own wakes): what tells a late
+# command of the host's from one of cdik's.
+add_executable(cdik_interop_stall_probe tools/stall_probe.cpp)
+cdik_strict_warnings(cdik_interop_stall_probe)
+target_link_libraries(cdik_interop_stall_probe PRIVATE CLI11::CLI11 Threads::Threads)
+
 set(cdik_interop_env
   "CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>"
   "CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>"
@@ -18,6 +24,7 @@ set(cdik_interop_env
   "CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>"
   "CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>"
   "CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>"
+  "CDIK_STALL_PROBE_EXE=$<TARGET_FILE:cdik_interop_stall_probe>"
   "CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "CDIK_SHARED_DIR=${CDIK_SHARED_DIR}")
 
