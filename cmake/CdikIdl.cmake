@@ -1,4 +1,5 @@
-# cdik_generate_idl(<out_sources_var> <out_include_dir_var> IDL_ROOT <dir> IDLS <rel paths...>)
+# cdik_generate_idl(<out_sources_var> <out_include_dir_var> IDL_ROOT <dir> IDLS <rel paths...>
+#                   [INCLUDE_DIRS <more IDL roots the files include from...>])
 #
 # Runs fastddsgen at build time for each IDL file `<pkg>/<kind>/<Name>.idl` under IDL_ROOT.
 # fastddsgen regenerates every included IDL flat into its output folder, so each file is generated
@@ -8,7 +9,11 @@
 find_program(CDIK_FASTDDSGEN fastddsgen REQUIRED)
 
 function(cdik_generate_idl out_sources out_include_dir)
-  cmake_parse_arguments(ARG "" "IDL_ROOT" "IDLS" ${ARGN})
+  cmake_parse_arguments(ARG "" "IDL_ROOT" "IDLS;INCLUDE_DIRS" ${ARGN})
+  set(include_flags -I "${ARG_IDL_ROOT}")
+  foreach(dir IN LISTS ARG_INCLUDE_DIRS)
+    list(APPEND include_flags -I "${dir}")
+  endforeach()
   set(gen_root "${CMAKE_CURRENT_BINARY_DIR}/gen")
   set(scratch_root "${CMAKE_CURRENT_BINARY_DIR}/idl_scratch")
   set(all_idl_paths "")
@@ -32,7 +37,7 @@ function(cdik_generate_idl out_sources out_include_dir)
       # -t: fastddsgen preprocesses the IDL and each one it includes into <temp dir>/<Name>.idl.cc, by default
       # /tmp: two IDLs built in parallel that include the same one (Quaternion.idl and PoseStamped.idl) then
       # truncate each other's file, and fastddsgen dies with "project is null" (twice in seven fresh builds).
-      COMMAND ${CDIK_FASTDDSGEN} -cs -replace -I "${ARG_IDL_ROOT}" -t "${scratch}" -d "${scratch}"
+      COMMAND ${CDIK_FASTDDSGEN} -cs -replace ${include_flags} -t "${scratch}" -d "${scratch}"
         "${ARG_IDL_ROOT}/${rel}" > "${scratch}.log"
       COMMAND ${CMAKE_COMMAND} -E copy
         "${scratch}/${name}.h" "${scratch}/${name}.cxx"

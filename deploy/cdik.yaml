@@ -87,6 +87,18 @@ controller_output:         # std_msgs/Float64MultiArray for a ros2_control forwa
 status:
   rate: 25.0               # Hz, (0, 1000]
 
+visual:                    # the visual topics for RViz, Foxglove and a browser view (components/node visual_publisher.hpp)
+  enabled: true            # /robot_description, /tf_static, /tf, /cdik/markers (default off without this file)
+  rate: 30.0               # Hz, (0, 125]: /tf and the moving markers, from a thread of their own
+  map_period: 2.0          # s: the obstacle and OctoMap markers again at least this often (and on a new map)
+  max_map_boxes: 20000     # OctoMap boxes drawn at most, the nearest to the scene origin first
+  topics: {robot_description: /robot_description, markers: /cdik/markers, tf: /tf, tf_static: /tf_static}
+  qos:                     # RELIABLE; TRANSIENT_LOCAL KEEP_LAST 1 for the URDF and the static frames
+    robot_description_writer: cdik_robot_description_writer
+    tf_static_writer: cdik_tf_static_writer
+    tf_writer: cdik_tf_writer          # VOLATILE KEEP_LAST 100 (tf2's dynamic broadcaster)
+    markers_writer: cdik_markers_writer  # VOLATILE KEEP_LAST 10
+
 obstacles:
   enabled: true            # subscribe the OctoMap topics
   on_stale: keep           # keep: keep avoiding the last map; hold: hold until a fresh map

@@ -33,6 +33,7 @@ debian_packages=(
   liboctomap-dev
   libqhull-dev
   libspdlog-dev
+  libtinyxml2-dev
   liburdfdom-dev
   libxml2-utils
   libyaml-cpp-dev

@@ -40,9 +40,17 @@ add_library(cdik_node_parameters STATIC src/node_parameters.cpp)
 cdik_strict_warnings(cdik_node_parameters)
 target_link_libraries(cdik_node_parameters PUBLIC cdik_node_lib cdik_controller_parameters PRIVATE spdlog::spdlog)
 
+# The visual topics behind the visual seam (visual_output.hpp): frames and URDF from components/visual, markers
+# of the maps in use from the OctoMap pipeline, Marker in Humble's layout too.
+add_library(cdik_node_visual STATIC src/visual_publisher.cpp src/visual_markers.cpp)
+cdik_strict_warnings(cdik_node_visual)
+target_link_libraries(cdik_node_visual PUBLIC cdik_node_lib cdik_node_obstacles cdik_visual cdik_ros_dds_humble_types
+  PRIVATE spdlog::spdlog)
+
 add_executable(cdik_node apps/cdik_node.cpp)
 cdik_strict_warnings(cdik_node)
-target_link_libraries(cdik_node PRIVATE cdik_node_lib cdik_node_obstacles cdik_node_parameters CLI11::CLI11)
+target_link_libraries(cdik_node PRIVATE cdik_node_lib cdik_node_obstacles cdik_node_parameters cdik_node_visual
+  CLI11::CLI11)
 
 # The operator, the listener and the benchmark share the argument and DDS plumbing of apps/app_support.
 add_library(cdik_node_app_support STATIC apps/app_support.cpp)

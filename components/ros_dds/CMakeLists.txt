@@ -3,14 +3,17 @@
 # hashes in USER_DATA), diagnostic listeners, QoS by XML profile name (with ROS 2's profiles compiled in), the
 # node graph (ros_discovery_info in Humble's and Jazzy's layouts) and services for both ROS 2 RMWs.
 
-# ROS 2 Humble's 24-byte graph types, registered under the ROS name by node_graph.cpp (private to this library).
+# ROS 2 Humble's layouts of types whose DDS name later distros kept for another layout: the 24-byte graph types
+# (registered under the ROS name by node_graph.cpp) and Marker (by the node's visual topics); they include the
+# common types of idl/ (cdik_msgs). Linked privately by cdik's own libraries, never installed.
 file(GLOB_RECURSE cdik_ros_dds_idl_files CONFIGURE_DEPENDS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/idl"
   "${CMAKE_CURRENT_SOURCE_DIR}/idl/*.idl")
 cdik_generate_idl(cdik_ros_dds_idl_sources cdik_ros_dds_gen_dir IDL_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/idl"
-  IDLS ${cdik_ros_dds_idl_files})
+  IDLS ${cdik_ros_dds_idl_files} INCLUDE_DIRS "${PROJECT_SOURCE_DIR}/idl")
 add_library(cdik_ros_dds_humble_types STATIC ${cdik_ros_dds_idl_sources})
+set_target_properties(cdik_ros_dds_humble_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(cdik_ros_dds_humble_types PUBLIC "$<BUILD_INTERFACE:${cdik_ros_dds_gen_dir}>")
-target_link_libraries(cdik_ros_dds_humble_types PUBLIC fastcdr fastrtps)
+target_link_libraries(cdik_ros_dds_humble_types PUBLIC cdik_msgs fastcdr fastrtps)
 target_compile_options(cdik_ros_dds_humble_types PRIVATE -w)
 
 # The ROS 2 QoS profiles (qos/ros2_qos.xml) as a string in the library.

@@ -25,6 +25,7 @@ set(cdik_interop_env
   "CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>"
   "CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>"
   "CDIK_STALL_PROBE_EXE=$<TARGET_FILE:cdik_interop_stall_probe>"
+  "CDIK_FRAMES_EXE=$<TARGET_FILE:cdik-frames>"
   "CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "CDIK_SHARED_DIR=${CDIK_SHARED_DIR}")
 
@@ -33,6 +34,8 @@ set(cdik_interop_env
 set(cdik_interop_cases
   "test_types_match_idl.py|types_match_idl|"
   "test_wire.py::test_wire_bytes_equal_python_encoding|wire_bytes|"
+  "test_visual.py::test_visual_topics_decode_and_match_the_core|visual_topics|"
+  "test_visual.py::test_markers_in_humbles_layout_for_a_humble_system|visual_markers_humble|"
   "test_scenario.py::test_same_host|scenario_same_host|scenario"
   "test_scenario.py::test_real_octomap_geb079|real_octomap_geb079|scenario"
   "test_across_hosts.py::test_multicast_discovery|across_hosts_multicast|scenario"

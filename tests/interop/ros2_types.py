@@ -20,8 +20,8 @@ from dataclasses import dataclass, field
 import cyclonedds.idl.annotations as annotate
 from cyclonedds.core import Policy, Qos
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import (array, bounded_str, byte, float64, int8, int32, int64, sequence, uint8, uint32,
-                                   uint64)
+from cyclonedds.idl.types import (array, bounded_str, byte, float32, float64, int8, int32, int64, sequence, uint8,
+                                   uint32, uint64)
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader, InvalidSample
 from cyclonedds.topic import Topic
@@ -251,6 +251,137 @@ class NodeEntitiesInfo(IdlStruct, typename=ros_type("rmw_dds_common/msg/NodeEnti
 class ParticipantEntitiesInfo(IdlStruct, typename=ros_type("rmw_dds_common/msg/ParticipantEntitiesInfo")):
     gid: Gid = field(default_factory=Gid)
     node_entities_info_seq: sequence[NodeEntitiesInfo] = field(default_factory=list)
+
+
+# The visual topics: /robot_description, /tf, /tf_static, /cdik/markers.
+@dataclass
+@annotate.final
+class String(IdlStruct, typename=ros_type("std_msgs/msg/String")):
+    data: str = ""
+
+
+@dataclass
+@annotate.final
+class ColorRGBA(IdlStruct, typename=ros_type("std_msgs/msg/ColorRGBA")):
+    r: float32 = 0.0
+    g: float32 = 0.0
+    b: float32 = 0.0
+    a: float32 = 0.0
+
+
+@dataclass
+@annotate.final
+class Vector3(IdlStruct, typename=ros_type("geometry_msgs/msg/Vector3")):
+    x: float64 = 0.0
+    y: float64 = 0.0
+    z: float64 = 0.0
+
+
+@dataclass
+@annotate.final
+class Transform(IdlStruct, typename=ros_type("geometry_msgs/msg/Transform")):
+    translation: Vector3 = field(default_factory=Vector3)
+    rotation: Quaternion = field(default_factory=Quaternion)
+
+
+@dataclass
+@annotate.final
+class TransformStamped(IdlStruct, typename=ros_type("geometry_msgs/msg/TransformStamped")):
+    header: Header = field(default_factory=Header)
+    child_frame_id: str = ""
+    transform: Transform = field(default_factory=Transform)
+
+
+@dataclass
+@annotate.final
+class TFMessage(IdlStruct, typename=ros_type("tf2_msgs/msg/TFMessage")):
+    transforms: sequence[TransformStamped] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class CompressedImage(IdlStruct, typename=ros_type("sensor_msgs/msg/CompressedImage")):
+    header: Header = field(default_factory=Header)
+    format: str = ""
+    data: sequence[uint8] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class UVCoordinate(IdlStruct, typename=ros_type("visualization_msgs/msg/UVCoordinate")):
+    u: float32 = 0.0
+    v: float32 = 0.0
+
+
+@dataclass
+@annotate.final
+class MeshFile(IdlStruct, typename=ros_type("visualization_msgs/msg/MeshFile")):
+    filename: str = ""
+    data: sequence[uint8] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class Marker(IdlStruct, typename=ros_type("visualization_msgs/msg/Marker")):
+    """Iron's and Jazzy's Marker (texture and mesh_file fields)."""
+    header: Header = field(default_factory=Header)
+    ns: str = ""
+    id: int32 = 0
+    type: int32 = 0
+    action: int32 = 0
+    pose: Pose = field(default_factory=Pose)
+    scale: Vector3 = field(default_factory=Vector3)
+    color: ColorRGBA = field(default_factory=ColorRGBA)
+    lifetime: Duration = field(default_factory=Duration)
+    frame_locked: bool = False
+    points: sequence[Point] = field(default_factory=list)
+    colors: sequence[ColorRGBA] = field(default_factory=list)
+    texture_resource: str = ""
+    texture: CompressedImage = field(default_factory=CompressedImage)
+    uv_coordinates: sequence[UVCoordinate] = field(default_factory=list)
+    text: str = ""
+    mesh_resource: str = ""
+    mesh_file: MeshFile = field(default_factory=MeshFile)
+    mesh_use_embedded_materials: bool = False
+
+
+@dataclass
+@annotate.final
+class MarkerArray(IdlStruct, typename=ros_type("visualization_msgs/msg/MarkerArray")):
+    markers: sequence[Marker] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class HumbleMarker(IdlStruct, typename=ros_type("visualization_msgs/msg/Marker")):
+    """Humble's Marker: the same DDS name, without Iron's texture_resource, texture, uv_coordinates, mesh_file."""
+    header: Header = field(default_factory=Header)
+    ns: str = ""
+    id: int32 = 0
+    type: int32 = 0
+    action: int32 = 0
+    pose: Pose = field(default_factory=Pose)
+    scale: Vector3 = field(default_factory=Vector3)
+    color: ColorRGBA = field(default_factory=ColorRGBA)
+    lifetime: Duration = field(default_factory=Duration)
+    frame_locked: bool = False
+    points: sequence[Point] = field(default_factory=list)
+    colors: sequence[ColorRGBA] = field(default_factory=list)
+    text: str = ""
+    mesh_resource: str = ""
+    mesh_use_embedded_materials: bool = False
+
+
+@dataclass
+@annotate.final
+class HumbleMarkerArray(IdlStruct, typename=ros_type("visualization_msgs/msg/MarkerArray")):
+    markers: sequence[HumbleMarker] = field(default_factory=list)
+
+
+# Humble's layouts of names later distros reuse for another layout: checked against components/ros_dds/idl
+# (test_types_match_idl.py), by the struct there of the same name in the *_humble package.
+HUMBLE_LAYOUTS = {HumbleMarker: "visualization_msgs_humble::msg::dds_::Marker_",
+                  HumbleMarkerArray: "visualization_msgs_humble::msg::dds_::MarkerArray_"}
 
 
 # cdik's own types (idl/cdik_msgs): no ROS package, same naming rules.

@@ -25,10 +25,10 @@ IDL_PRIMITIVES = {"double": "float64", "float": "float32", "boolean": "bool", "s
                   "uint32": "uint32", "int64": "int64", "uint64": "uint64"}
 
 
-def idl_structs():
-    """{'pkg::msg::dds_::T_': [(member, normalised type), ...]} from every IDL file."""
+def idl_structs(root=SOURCE_DIR / "idl"):
+    """{'pkg::msg::dds_::T_': [(member, normalised type), ...]} from every IDL file under root."""
     structs = {}
-    for path in sorted((SOURCE_DIR / "idl").rglob("*.idl")):
+    for path in sorted(root.rglob("*.idl")):
         text = re.sub(r"/\*.*?\*/", "", path.read_text(), flags=re.S)
         text = re.sub(r"//[^\n]*", "", text)
         modules = []
@@ -95,7 +95,8 @@ REQUEST_HEADER = [("guid", "uint64"), ("seq", "int64")]
 
 PYTHON_TYPES = [c for c in vars(ros2_types).values()
                 if isinstance(c, type) and issubclass(c, IdlStruct) and c is not IdlStruct]
-PLAIN_TYPES = [c for c in PYTHON_TYPES if c not in ros2_types.WITH_REQUEST_HEADER]
+PLAIN_TYPES = [c for c in PYTHON_TYPES
+               if c not in ros2_types.WITH_REQUEST_HEADER and c not in ros2_types.HUMBLE_LAYOUTS]
 
 
 def members_and_idl(python_type):
@@ -121,3 +122,17 @@ def test_service_type_with_header_is_the_header_then_the_idl(python_type):
     python_members, idl_members = members_and_idl(python_type)
     assert python_members[:2] == REQUEST_HEADER, f"{python_type.__name__}: not rmw_cyclonedds's request header"
     assert python_members[2:] == idl_members, f"{python_type.__name__}: the fields after the header differ from idl/"
+
+
+@pytest.mark.parametrize("python_type", list(ros2_types.HUMBLE_LAYOUTS), ids=lambda c: c.__name__)
+def test_humble_layout_equals_its_idl(python_type):
+    """Humble's layouts (same DDS name as the idl/ type, other members) against components/ros_dds/idl. Nested
+    types are compared by DDS name: Humble's Marker inside its MarkerArray has the standard name."""
+    structs = idl_structs(SOURCE_DIR / "components" / "ros_dds" / "idl")
+    idl_name = ros2_types.HUMBLE_LAYOUTS[python_type]
+    assert idl_name in structs, f"{idl_name}: no such struct in components/ros_dds/idl"
+    hints = typing.get_type_hints(python_type, include_extras=True)
+    python_members = [(member, normalise_python(hint)) for member, hint in hints.items()]
+    idl_members = [(member, kind.replace("visualization_msgs_humble::", "visualization_msgs::"))
+                   for member, kind in structs[idl_name]]
+    assert python_members == idl_members, f"{python_type.__name__} differs from {idl_name}"

@@ -48,6 +48,11 @@ def assert_same_bytes(what, samples):
     for wire, message in samples:
         assert wire[:4] == XCDR1_LE, f"{what}: encapsulation {wire[:4].hex()} is not XCDR1 little endian"
         python = message.serialize()
+        # Fast DDS pads a payload to a multiple of 4 bytes with zeros (a message that ends in a bool or a string
+        # does not end on one) and leaves the encapsulation options 0; CDR readers ignore what follows the message.
+        padding = len(wire) - len(python)
+        if 0 < padding < 4 and len(wire) % 4 == 0 and wire[len(python):] == bytes(padding):
+            wire = wire[:len(python)]
         assert python == wire, (f"{what}: cdik's bytes differ from the Python encoding of the same message\n"
                                 f"  cdik:   {wire.hex()}\n  python: {python.hex()}\n  message: {message}")
 

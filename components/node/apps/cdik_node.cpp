@@ -18,6 +18,7 @@
 #include "cdik/node/node_config.hpp"
 #include "cdik/node/node_parameters.hpp"
 #include "cdik/node/octomap_pipeline.hpp"
+#include "cdik/node/visual_publisher.hpp"
 
 namespace {
 
@@ -79,6 +80,7 @@ int main(int argc, char** argv) {
     options.config = config;
     // OctoMaps (the scene's static ones and /octomap_binary, /octomap_full) through components/obstacles.
     options.obstacle_pipeline = cdik::node::octomapPipelineFactory();
+    options.visual_output = cdik::node::visualOutputFactory();
     cdik::node::CdikNode node(std::move(options));
     if (check_only) {
       spdlog::info("configuration ok");

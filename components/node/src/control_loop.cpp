@@ -385,6 +385,7 @@ void ControlLoop::runCycle(std::int64_t now_ns, CycleTrigger trigger, std::int64
   snapshot.hold_timeout_s = config_.hold_timeout;
   snapshot.time_realtime_ns = realtimeNs();
   snapshots_.publish(snapshot);
+  if (visual_wanted_.load(std::memory_order_acquire)) fillVisualSnapshot(cycle, stamp, chain_count);
 
   TimingRecord record;
   record.cycle = cycle;
@@ -416,6 +417,35 @@ void ControlLoop::publishFinalCommand() noexcept {
   snapshot.time_realtime_ns = realtimeNs();
   for (int c = 0; c < snapshot.chain_count; ++c) snapshot.chains[static_cast<std::size_t>(c)].target_valid = false;
   snapshots_.publish(snapshot);
+}
+
+void ControlLoop::fillVisualSnapshot(std::uint64_t cycle, std::int64_t command_stamp_ns, int chain_count) noexcept {
+  visual_wanted_.store(false, std::memory_order_relaxed);
+  VisualSnapshot& visual = visual_snapshots_.back();
+  visual.cycle = cycle;
+  visual.command_stamp_ns = command_stamp_ns;
+  visual.q_command = q_command_;
+  visual.chain_count = chain_count;
+  for (int c = 0; c < chain_count; ++c) {
+    const auto index = static_cast<std::size_t>(c);
+    visual.has_target[index] = has_target_[index];
+    visual.X_ST_target[index] = input_.targets[index].X_ST;
+    visual.X_ST_command[index] = output_.X_ST_command[index];
+    visual.min_distance[index] = output_.chains[index].min_distance;
+  }
+  visual.contact_count = workspace_.contact_count;
+  for (int i = 0; i < workspace_.contact_count; ++i) {
+    const core::Contact& contact = workspace_.contacts[static_cast<std::size_t>(i)];
+    VisualContact& drawn = visual.contacts[static_cast<std::size_t>(i)];
+    drawn.pair = contact.pair;
+    drawn.body_a = contact.body_a;
+    drawn.body_b = contact.body_b;
+    drawn.distance = contact.distance;
+    drawn.clearance = contact.clearance;
+    drawn.p_SoA_S = contact.p_SoA_S;
+    drawn.p_SoB_S = contact.p_SoB_S;
+  }
+  visual_snapshots_.publish();
 }
 
 }  // namespace cdik::node

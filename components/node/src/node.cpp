@@ -123,6 +123,7 @@ struct CdikNode::Impl {
   std::unique_ptr<CommandWriter> command_sink;
   std::unique_ptr<CommandRelay> command_relay;  // the loop's sink when command.writer_thread
   std::unique_ptr<StatusPublisher> status;
+  std::unique_ptr<VisualOutput> visual;  // visual.enabled: /robot_description, /tf, /tf_static, the markers
   std::unique_ptr<MapIntake> map_intake;
   std::unique_ptr<ControlLoop> loop;
   std::thread loop_thread;
@@ -130,6 +131,8 @@ struct CdikNode::Impl {
   std::atomic<int> loop_go{0};  // the loop thread waits for its scheduling policy: 1 run, -1 abandon
   bool started = false;
   bool stopped = false;
+
+  VisualOutputFactory visual_factory;
 
   void checkAgainstScene();
   void createEntities();
@@ -167,6 +170,12 @@ void CdikNode::Impl::checkAgainstScene() {
   unique(config.topics.joint_command, "topics.joint_command");
   unique(config.topics.status, "topics.status");
   if (config.controller_output.enabled) unique(config.controller_output.topic, "controller_output.topic");
+  if (config.visual.enabled) {
+    unique(config.visual.robot_description_topic, "visual.topics.robot_description");
+    unique(config.visual.markers_topic, "visual.topics.markers");
+    unique(config.visual.tf_topic, "visual.topics.tf");
+    unique(config.visual.tf_static_topic, "visual.topics.tf_static");
+  }
   try {
     joint_names = sceneJointNames(model, config.command.joint_name_prefix);
   } catch (const std::invalid_argument& error) {
@@ -270,6 +279,20 @@ void CdikNode::Impl::createEntities() {
   status = std::make_unique<StatusPublisher>(status_writer, model, scene.scene_frame, config.status.rate, rejections,
                                              counters, config.logging.timing_csv);
   map_intake = std::make_unique<MapIntake>(std::move(map_readers), *obstacles, rejections);
+  if (config.visual.enabled) {
+    if (!visual_factory) {
+      throw NodeConfigError(config.source + ": visual.enabled: this build of the node has no visual topics");
+    }
+    VisualContext context;
+    context.scene = &scene;
+    context.model = &model;
+    context.config = &config;
+    context.obstacles = obstacles.get();
+    context.create_writer = [&](const std::string& topic, fdds::TypeSupport& type, const std::string& profile) {
+      return writer(topic, type, entities->writerQos(profile), profile, nullptr);
+    };
+    visual = visual_factory(context);
+  }
   spdlog::info(
       "DDS participant {} on domain {} (profile {}, QoS file {}); deadlines {:.1f} ms = period {:.1f} ms + "
       "allowance {:.1f} ms",
@@ -278,6 +301,7 @@ void CdikNode::Impl::createEntities() {
 }
 
 void CdikNode::Impl::teardown() {
+  if (visual) visual->stop();
   if (map_intake) map_intake->stop();
   entities.reset();  // every endpoint, in reverse order of creation
   dds::deleteParticipant(participant);
@@ -299,6 +323,7 @@ CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
   n.mailbox = std::make_unique<ConfigMailbox>(n.controller);
   const ObstaclePipelineContext context{&n.scene, &n.model, &n.rejections};
   n.obstacles = options.obstacle_pipeline ? options.obstacle_pipeline(context) : makeUnbuiltObstaclePipeline(context);
+  n.visual_factory = std::move(options.visual_output);
   if (!n.obstacles) throw std::runtime_error("the obstacle pipeline factory returned nothing");
   try {
     const ScopedDdsThreadPolicy dds_threads(n.config.loop);  // Fast DDS's threads inherit it (loop.dds_priority)
@@ -332,6 +357,7 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
     const ScopedDdsThreadPolicy dds_threads(n.config.loop);
     n.status->start();
     n.map_intake->start();
+    if (n.visual) n.visual->start();
   }
 
   StartupInputs startup;
@@ -368,6 +394,7 @@ bool CdikNode::start(const std::atomic<bool>& stop_requested) {
   if (n.command_relay) n.command_relay->start(n.config.loop);
   n.loop = std::make_unique<ControlLoop>(n.model, settings, *n.mailbox, n.inputs, *n.obstacles, sink, start.q);
   n.status->attachLoop(n.loop.get());
+  if (n.visual) n.visual->attachLoop(n.loop.get());
 
   // The thread waits for its scheduling policy before the first cycle.
   n.loop_thread = std::thread([&n] {
@@ -400,6 +427,7 @@ void CdikNode::stop() {
     spdlog::info("final zero-velocity command written after {} cycles", n.loop->cycles());
   }
   if (n.command_relay) n.command_relay->stop();  // writes the final command if it is still waiting
+  if (n.visual) n.visual->stop();
   if (n.status) n.status->stopAndPublishFinal(1.0);
   if (n.command_writer != nullptr) n.command_writer->wait_for_acknowledgments(dds::toDuration(0.5));
   n.teardown();

@@ -308,6 +308,33 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   const Section status = root.child("status", {"rate"});
   config.status.rate = status.number("rate", config.status.rate, 0.0, 1000.0, true, "Hz");
 
+  const Section visual = root.child("visual", {"enabled", "rate", "map_period", "max_map_boxes", "topics", "qos"});
+  config.visual.enabled = visual.boolean("enabled", config.visual.enabled);
+  config.visual.rate = visual.number("rate", config.visual.rate, 0.0, 125.0, true, "Hz");
+  config.visual.map_period = visual.number("map_period", config.visual.map_period, 0.1, 3600.0, false, "s");
+  config.visual.max_map_boxes = visual.integer("max_map_boxes", config.visual.max_map_boxes, 0, 1000000);
+  if (visual.has("topics")) {
+    const Section visual_topics(visual.node()["topics"], visual.field("topics"), config.source,
+                                {"robot_description", "markers", "tf", "tf_static"});
+    config.visual.robot_description_topic =
+        visual_topics.topic("robot_description", config.visual.robot_description_topic);
+    config.visual.markers_topic = visual_topics.topic("markers", config.visual.markers_topic);
+    config.visual.tf_topic = visual_topics.topic("tf", config.visual.tf_topic);
+    config.visual.tf_static_topic = visual_topics.topic("tf_static", config.visual.tf_static_topic);
+  }
+  if (visual.has("qos")) {
+    const Section visual_qos(visual.node()["qos"], visual.field("qos"), config.source,
+                             {"robot_description_writer", "tf_writer", "tf_static_writer", "markers_writer"});
+    for (auto [key, field] : std::vector<std::pair<const char*, std::string*>>{
+             {"robot_description_writer", &config.visual.robot_description_writer},
+             {"tf_writer", &config.visual.tf_writer},
+             {"tf_static_writer", &config.visual.tf_static_writer},
+             {"markers_writer", &config.visual.markers_writer}}) {
+      *field = visual_qos.text(key, *field);
+      if (field->empty()) visual_qos.fail(key, "must name a profile of the QoS file");
+    }
+  }
+
   const Section obstacles = root.child("obstacles", {"enabled", "on_stale"});
   config.obstacles.enabled = obstacles.boolean("enabled", config.obstacles.enabled);
   config.obstacles.on_stale = obstacles.choice<StaleMapPolicy>(
@@ -367,7 +394,7 @@ NodeConfig parseNodeConfig(const std::string& yaml_text, const std::string& sour
   }
   const Section root(document, "", source,
                      {"scene", "node", "dds", "topics", "qos", "loop", "state", "startup", "input", "command",
-                      "controller_output", "status", "obstacles", "logging", "parameters"});
+                      "controller_output", "status", "visual", "obstacles", "logging", "parameters"});
   try {
     readConfig(root, base_dir, config);
   } catch (const YAML::Exception& error) {

@@ -105,6 +105,7 @@ TEST(ControlLoopAllocation, CyclesAllocateNothing) {
     }
     step_only = counter.count();
   }
+  long visual_contacts = 0;
   CountAllocations counter;
   for (int k = 20; k < 600; ++k, now += 8'000'000) {
     f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);  // the producer side, same thread here
@@ -117,8 +118,16 @@ TEST(ControlLoopAllocation, CyclesAllocateNothing) {
       EXPECT_EQ(f.mailbox.request(wider), "");
       g_counting = true;
     }
+    // The visual thread's request (visual_publisher.hpp), every 4th cycle as at 30 Hz: the loop's copy of the
+    // visual snapshot is counted with the cycle.
+    if (k % 4 == 0) f.loop.requestVisualSnapshot();
     f.loop.runCycle(now, CycleTrigger::kTimer, now);
+    if (k % 4 == 0) {
+      EXPECT_TRUE(f.loop.visualSnapshots().update()) << "no visual snapshot at cycle " << k;
+      visual_contacts += f.loop.visualSnapshots().front().contact_count;
+    }
   }
+  EXPECT_GT(visual_contacts, 0) << "the visual snapshots carried no contact";
   EXPECT_EQ(f.snapshot().config_change.change, 1u) << "the change was not adopted";
   // A missed deadline and the hold take the same path without a target.
   for (int k = 0; k < 50; ++k, now += 8'000'000) f.loop.runCycle(now, CycleTrigger::kWatchdog, now);
@@ -164,7 +173,9 @@ TEST(ControlLoopAllocation, CyclesWithALiveOctomapAllocateNothing) {
         g_counting = true;
       }
       f.poseArrives(path[static_cast<std::size_t>(k)].X_ST, now);
+      f.loop.requestVisualSnapshot();  // every cycle here: the visual copy beside a live map
       f.loop.runCycle(now, CycleTrigger::kTimer, now);
+      f.loop.visualSnapshots().update();
       f.loop.snapshots().update();
       const core::ChainReport& report = f.loop.snapshots().front().chains[0].report;
       if (report.closest_pair < 0 && report.closest_body_a >= 0 && report.min_distance < 0.03) {

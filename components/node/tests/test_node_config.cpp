@@ -51,6 +51,10 @@ TEST(NodeConfig, TheDeployExampleLoadsAndMatchesTheDefaults) {
   EXPECT_EQ(config.loop.trigger, defaults.loop.trigger);
   EXPECT_DOUBLE_EQ(config.input.max_pose_age, defaults.input.max_pose_age);
   EXPECT_DOUBLE_EQ(config.parameters.at("hold_timeout"), 0.012);
+  // The demo's config draws the scene; the node's default does not.
+  EXPECT_TRUE(config.visual.enabled);
+  EXPECT_FALSE(defaults.visual.enabled);
+  EXPECT_EQ(config.visual.markers_writer, defaults.visual.markers_writer);
 }
 
 TEST(NodeConfig, ReadsEveryKindOfField) {
@@ -69,6 +73,8 @@ input: {max_pose_age: 0, quaternion_tolerance: 0.01}
 command: {joint_name_prefix: chain, stamp: target}
 controller_output: {enabled: true, topic: /fvc/commands, interface: velocity}
 status: {rate: 10}
+visual: {enabled: true, rate: 15, map_period: 5, max_map_boxes: 100, topics: {markers: /view/markers},
+         qos: {tf_writer: my_tf}}
 obstacles: {enabled: false, on_stale: hold}
 logging: {level: debug, timing_csv: /tmp/t.csv}
 parameters: {clearance: 0.02, pgs_max_iterations: 50}
@@ -90,6 +96,13 @@ parameters: {clearance: 0.02, pgs_max_iterations: 50}
   EXPECT_EQ(config.command.stamp, CommandStamp::kTarget);
   EXPECT_EQ(config.controller_output.interface, ControllerInterface::kVelocity);
   EXPECT_EQ(config.obstacles.on_stale, StaleMapPolicy::kHold);
+  EXPECT_TRUE(config.visual.enabled);
+  EXPECT_DOUBLE_EQ(config.visual.rate, 15.0);
+  EXPECT_DOUBLE_EQ(config.visual.map_period, 5.0);
+  EXPECT_EQ(config.visual.max_map_boxes, 100);
+  EXPECT_EQ(config.visual.markers_topic, "/view/markers");
+  EXPECT_EQ(config.visual.tf_topic, "/tf");
+  EXPECT_EQ(config.visual.tf_writer, "my_tf");
   EXPECT_EQ(config.logging.level, "debug");
   EXPECT_DOUBLE_EQ(config.parameters.at("clearance"), 0.02);
   EXPECT_DOUBLE_EQ(config.parameters.at("pgs_max_iterations"), 50.0);
@@ -120,6 +133,9 @@ TEST(NodeConfig, NumbersNameTheValueAndTheRange) {
   expectError("input: {max_pose_age: -1}\n", {"input.max_pose_age", "-1", "[0, 3600] s"});
   expectError("state: {timeout: fast}\n", {"state.timeout", "'fast'", "not a finite number"});
   expectError("dds: {domain_id: 1.5}\n", {"dds.domain_id", "'1.5'", "not an integer"});
+  expectError("visual: {rate: 200}\n", {"visual.rate", "200", "(0, 125] Hz"});
+  expectError("visual: {topics: {tf: tf}}\n", {"visual.topics.tf", "not absolute"});
+  expectError("visual: {qos: {markers_writer: \"\"}}\n", {"visual.qos.markers_writer", "must name a profile"});
 }
 
 TEST(NodeConfig, TopicsMustBeAbsoluteRosNames) {

@@ -1,15 +1,17 @@
 // qos/cdik_qos.xml as Fast DDS itself reads it: every profile the node and the tools use exists with the QoS
 // its README states, durations are what they claim (a fractional <sec> would silently be 0), and the
 // participant profiles build their transports.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/PublisherAttributes.h>
 #include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <gtest/gtest.h>
-
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <unistd.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <utility>
+#include <vector>
 
 #include "cdik/node/dds_support.hpp"
 #include "cdik/node/node_config.hpp"
@@ -85,6 +87,27 @@ TEST_F(QosProfiles, ObstacleMapsAreReliableTransientLocalKeepLastOne) {
   EXPECT_EQ(map_writer.qos.m_durability.kind, eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS);
   EXPECT_EQ(reader("cdik_obstacle_reader_volatile").qos.m_durability.kind,
             eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS);
+}
+
+TEST_F(QosProfiles, VisualTopicsAsRos2sOwnPublishersOfThem) {
+  using eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  using eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  using eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  // robot_state_publisher's /robot_description and tf2's static broadcaster: latched, depth 1.
+  for (const char* name : {"cdik_robot_description_writer", "cdik_tf_static_writer"}) {
+    const auto attributes = writer(name);
+    EXPECT_EQ(attributes.qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS) << name;
+    EXPECT_EQ(attributes.qos.m_durability.kind, TRANSIENT_LOCAL_DURABILITY_QOS) << name;
+    EXPECT_EQ(attributes.topic.historyQos.depth, 1) << name;
+  }
+  // tf2's dynamic broadcaster (depth 100) and a marker publisher (rclcpp's default depth 10): volatile.
+  for (const auto& [name, depth] :
+       std::vector<std::pair<const char*, int>>{{"cdik_tf_writer", 100}, {"cdik_markers_writer", 10}}) {
+    const auto attributes = writer(name);
+    EXPECT_EQ(attributes.qos.m_reliability.kind, RELIABLE_RELIABILITY_QOS) << name;
+    EXPECT_EQ(attributes.qos.m_durability.kind, VOLATILE_DURABILITY_QOS) << name;
+    EXPECT_EQ(attributes.topic.historyQos.depth, depth) << name;
+  }
 }
 
 TEST_F(QosProfiles, ParticipantProfilesBuildTheirTransports) {

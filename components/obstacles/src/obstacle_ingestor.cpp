@@ -16,6 +16,7 @@ constexpr std::chrono::milliseconds kRetiredPollPeriod{2};
 ObstacleIngestor::ObstacleIngestor(MapContext context, IngestorOptions options, std::vector<MapLayer> static_layers)
     : context_(std::move(context)), options_(std::move(options)), static_layers_(std::move(static_layers)) {
   options_.build.validate();
+  latest_layers_ = static_layers_;
   current_ = new ObstacleSnapshot(static_layers_, options_.hits);
   worker_ = std::thread([this] {
     pthread_setname_np(pthread_self(), "cdik-map-worker");  // names its CPU share in /proc and top -H
@@ -114,6 +115,10 @@ void ObstacleIngestor::run() {
     if (built.field) {
       std::vector<MapLayer> layers = static_layers_;
       layers.push_back({std::move(built.field), message.frame_id, false, sequence, message.received, message.stamp_ns});
+      {
+        const std::lock_guard<std::mutex> layers_lock(layers_mutex_);
+        latest_layers_ = layers;
+      }
       auto* snapshot = new ObstacleSnapshot(std::move(layers), options_.hits);
       freeRetired();
       superseded = pending_.exchange(snapshot, std::memory_order_acq_rel);
@@ -146,6 +151,11 @@ void ObstacleIngestor::run() {
     busy_ = false;
     idle_.notify_all();
   }
+}
+
+std::vector<MapLayer> ObstacleIngestor::latestLayers() const {
+  const std::lock_guard<std::mutex> lock(layers_mutex_);
+  return latest_layers_;
 }
 
 }  // namespace cdik::obstacles

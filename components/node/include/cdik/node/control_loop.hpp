@@ -137,6 +137,32 @@ struct LoopEvent {
   double delay_us = 0.0;               ///< kConfigAdopted: its receipt to its adoption, us
 };
 
+/// A contact of one cycle as the visual topics draw it (core::Contact's geometry; scene frame S).
+struct VisualContact {
+  int pair = -1;           ///< SceneModel::pairs index, -1: a dynamic obstacle (an OctoMap box)
+  int body_a = -1;         ///< robot body
+  int body_b = -1;         ///< robot body of a self pair, else -1
+  double distance = 0.0;   ///< signed, m
+  double clearance = 0.0;  ///< rho_0 of the pair, m
+  Eigen::Vector3d p_SoA_S = Eigen::Vector3d::Zero();  ///< nearest point on body a, m
+  Eigen::Vector3d p_SoB_S = Eigen::Vector3d::Zero();  ///< nearest point on b, m
+};
+
+/// What the visual topics show of one cycle (visual_publisher.hpp). The loop fills one only when the visual
+/// thread asked for it (requestVisualSnapshot), so a node without visual topics copies nothing.
+struct VisualSnapshot {
+  std::uint64_t cycle = 0;
+  std::int64_t command_stamp_ns = 0;  ///< the header.stamp of that cycle's joint command (realtime ns)
+  core::SceneVector q_command;        ///< rad (m), scene joint order
+  int chain_count = 0;
+  std::array<bool, core::kMaxChains> has_target{};
+  std::array<Eigen::Isometry3d, core::kMaxChains> X_ST_target{};   ///< the operator's target, in S
+  std::array<Eigen::Isometry3d, core::kMaxChains> X_ST_command{};  ///< the tool at q_command, in S
+  std::array<double, core::kMaxChains> min_distance{};             ///< m, ChainReport::min_distance
+  int contact_count = 0;
+  std::array<VisualContact, core::kMaxContacts> contacts{};
+};
+
 /// One cycle of the timing log.
 struct TimingRecord {
   std::uint64_t cycle = 0;
@@ -185,6 +211,9 @@ class ControlLoop {
   void publishFinalCommand() noexcept;
 
   LatestValueSlot<LoopSnapshot>& snapshots() noexcept { return snapshots_; }
+  /// Visual thread: asks for the next cycle's VisualSnapshot (then visualSnapshots().update()).
+  void requestVisualSnapshot() noexcept { visual_wanted_.store(true, std::memory_order_release); }
+  LatestValueSlot<VisualSnapshot>& visualSnapshots() noexcept { return visual_snapshots_; }
   EventRing<LoopEvent, 256>& events() noexcept { return events_; }
   EventRing<TimingRecord, 4096>& timing() noexcept { return timing_; }
   const LatencyHistogram& wakeupLateness() const noexcept { return wakeup_lateness_; }
@@ -197,6 +226,7 @@ class ControlLoop {
   void noteOverrun(std::int64_t start_ns, std::int64_t end_ns, std::int64_t scheduled_ns) noexcept;
   /// The chain's target velocity, with its newest sample (zero until it has two).
   void updateTargetVelocity(std::size_t chain, const TargetSample& newest, core::ChainTarget& target) noexcept;
+  void fillVisualSnapshot(std::uint64_t cycle, std::int64_t command_stamp_ns, int chain_count) noexcept;
 
   const core::SceneModel& model_;
   Settings settings_;
@@ -235,6 +265,8 @@ class ControlLoop {
   LoopSnapshot snapshot_;  // the producer's copy of the last snapshot
 
   LatestValueSlot<LoopSnapshot> snapshots_;
+  std::atomic<bool> visual_wanted_{false};
+  LatestValueSlot<VisualSnapshot> visual_snapshots_;
   EventRing<LoopEvent, 256> events_;
   EventRing<TimingRecord, 4096> timing_;
   LatencyHistogram wakeup_lateness_;

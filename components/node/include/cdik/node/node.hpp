@@ -29,12 +29,14 @@
 #include "cdik/core/scene_model.hpp"
 #include "cdik/node/node_config.hpp"
 #include "cdik/node/obstacle_seam.hpp"
+#include "cdik/node/visual_output.hpp"
 
 namespace cdik::node {
 
 struct NodeOptions {
   NodeConfig config;
   ObstaclePipelineFactory obstacle_pipeline;  ///< empty: UnbuiltObstaclePipeline (maps refused with a reason)
+  VisualOutputFactory visual_output;          ///< empty: visual.enabled is refused (this build has no visual topics)
 };
 
 /// The node's DDS endpoints, for ros_discovery_info (a Gid is the 12-byte prefix + 4-byte entity id).

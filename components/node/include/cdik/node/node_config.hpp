@@ -154,6 +154,22 @@ struct NodeConfig {
     double rate = 25.0;  ///< Hz
   } status;
 
+  /// The visual topics (visual_publisher.hpp): /robot_description, /tf_static, /tf, the markers.
+  struct Visual {
+    bool enabled = false;
+    double rate = 30.0;         ///< Hz, /tf and the moving markers
+    double map_period = 2.0;    ///< s: the obstacle and map markers again at least this often
+    int max_map_boxes = 20000;  ///< OctoMap boxes drawn at most
+    std::string robot_description_topic = "/robot_description";
+    std::string markers_topic = "/cdik/markers";
+    std::string tf_topic = "/tf";  ///< tf2's names; a namespaced tf (e.g. /arm1/tf) only if its consumers remap
+    std::string tf_static_topic = "/tf_static";
+    std::string robot_description_writer = "cdik_robot_description_writer";  ///< QoS profiles
+    std::string tf_writer = "cdik_tf_writer";
+    std::string tf_static_writer = "cdik_tf_static_writer";
+    std::string markers_writer = "cdik_markers_writer";
+  } visual;
+
   struct Obstacles {
     bool enabled = true;  ///< subscribe the OctoMap topics
     StaleMapPolicy on_stale = StaleMapPolicy::kKeep;

@@ -40,6 +40,8 @@ class OctomapPipeline final : public ObstaclePipeline {
   /// Tests and tools: the ingestor (status(), waitUntilIdle()).
   const obstacles::ObstacleIngestor& ingestor() const { return *ingestor_; }
   std::size_t staticMapCount() const { return static_maps_; }
+  /// Any thread but the loop's: the maps' layers as the loop will use them (the visual topics draw them).
+  std::vector<obstacles::MapLayer> mapLayers() const { return ingestor_->latestLayers(); }
 
  private:
   void onEvent(const obstacles::IngestEvent& event);

@@ -88,6 +88,10 @@ class ObstacleIngestor {
 
   IngestorStatus status() const;
 
+  /// Any thread but the loop's (it locks): the layers of the newest accepted snapshot, static maps included
+  /// (the loop uses it from its next cycle on). For views of the maps (the node's markers).
+  std::vector<MapLayer> latestLayers() const;
+
   /// Tests and tools: waits until every submitted message has been handled (and is pending or rejected).
   bool waitUntilIdle(std::chrono::milliseconds timeout) const;
 
@@ -113,6 +117,8 @@ class ObstacleIngestor {
   bool stop_ = false;
   std::uint64_t next_sequence_ = 1;
   IngestorStatus status_;
+  mutable std::mutex layers_mutex_;  // the worker and latestLayers() only, never the loop
+  std::vector<MapLayer> latest_layers_;
   std::thread worker_;
 };
 
