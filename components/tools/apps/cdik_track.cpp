@@ -1,4 +1,5 @@
-// cdik-track: offline tracking of a sampled trajectory with the real-time step(), in simulated time.
+// cdik-track: offline tracking of a sampled trajectory with the real-time step() (or a baseline, baselines.hpp),
+// in simulated time.
 #include <CLI/CLI.hpp>
 
 #include <fstream>
@@ -8,6 +9,7 @@
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/core/scene_file.hpp"
 #include "cdik/reference/independent_distance.hpp"
+#include "cdik/tools/baselines.hpp"
 #include "cdik/tools/track_output.hpp"
 #include "cdik/tools/tracker.hpp"
 #include "cdik/tools/trajectory_csv.hpp"
@@ -31,6 +33,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 0.01));
   app.add_option("--initial-q", initial_q, "start joint positions of the whole scene, rad (else a collision-free IK)")
       ->delimiter(',');
+  std::string method_name = "cdik";
+  app.add_option("--method", method_name,
+                 "what commands the robot: cdik, clik, velocity-damper, velocity-damper-joint (baselines.hpp)");
+  cdik::tools::VelocityDamperOptions damper;
+  app.add_option("--damper-influence", damper.influence, "velocity damper: d_i - d_s, m")->check(CLI::PositiveNumber);
+  app.add_option("--damper-gain", damper.gain, "velocity damper: xi, the approach speed allowed at d_i, m/s")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     cdik::core::SceneFile scene = cdik::core::loadSceneFile(scene_name);
@@ -48,6 +57,8 @@ int main(int argc, char** argv) {
     options.settle = settle;
     options.first_poses_window = first_poses_window;
     options.stamp_jitter = stamp_jitter;
+    options.method = cdik::tools::parseMethod(method_name);
+    options.damper = damper;
     if (!initial_q.empty())
       options.initial_q =
           Eigen::Map<const Eigen::VectorXd>(initial_q.data(), static_cast<Eigen::Index>(initial_q.size()));
@@ -65,18 +76,21 @@ int main(int argc, char** argv) {
         model, scene.config, samples, options,
         [&](const cdik::tools::TrackedRow& row) {
           if (row.t != measured_t) {  // once per cycle, for all its chains
-            measured = independent.at(row.output->q_command);
+            measured =
+                independent.at(row.output->q_command, chains.size() > 1 ? cdik::reference::SceneDistance::kBetweenChains
+                                                                        : cdik::reference::SceneDistance::kPerChain);
             measured_t = row.t;
           }
           const auto chain = static_cast<std::size_t>(row.chain);
           independent_minimum = std::min(independent_minimum, measured.min_distance[chain]);
           own_minimum = std::min(own_minimum, row.output->chains[chain].min_distance);
-          writeTrackRow(out, model, row, measured.min_distance[chain]);
+          writeTrackRow(out, model, row, measured.min_distance[chain],
+                        chains.size() > 1 ? measured.min_chain_distance : std::numeric_limits<double>::quiet_NaN());
         },
         [&](double t) { std::cerr << "cdik-track: t = " << t << " / " << end << " s\r" << std::flush; });
     std::cerr << "\n";
-    std::cout << "cdik-track: scene " << scene.source << ", clearance " << scene.config.clearance << " m, "
-              << summary.cycles << " cycles (" << summary.non_ok_cycles << " not ok)\n"
+    std::cout << "cdik-track: " << method_name << ", scene " << scene.source << ", clearance " << scene.config.clearance
+              << " m, " << summary.cycles << " cycles (" << summary.non_ok_cycles << " not ok)\n"
               << "cdik-track: start state (" << summary.initial_q_origin << "): ["
               << summary.initial_q.transpose().format(Eigen::IOFormat(6, 0, ", ", ", ")) << "] rad, minimum distance "
               << summary.initial_min_distance << " m\n"

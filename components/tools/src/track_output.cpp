@@ -45,11 +45,12 @@ void writeTrackHeader(std::ostream& out, const core::SceneModel& model) {
   out << "t,chain";
   for (const std::string& joint : joints) out << ",q_" << joint;
   for (const std::string& joint : joints) out << ",qd_" << joint;
-  out << ",x,y,z,qx,qy,qz,qw,min_distance,independent_min_distance,active,cycle_us,ik_us,cds_us,closest\n";
+  out << ",x,y,z,qx,qy,qz,qw,min_distance,independent_min_distance,active,cycle_us,ik_us,cds_us,closest,"
+         "independent_min_chain_distance\n";
 }
 
 void writeTrackRow(std::ostream& out, const core::SceneModel& model, const TrackedRow& row,
-                   double independent_min_distance) {
+                   double independent_min_distance, double independent_min_chain_distance) {
   const core::ChainModel& chain = model.chains[static_cast<std::size_t>(row.chain)];
   const core::StepOutput& output = *row.output;
   const std::size_t widest = jointColumns(model).size();
@@ -69,7 +70,9 @@ void writeTrackRow(std::ostream& out, const core::SceneModel& model, const Track
       << q.y() << ',' << q.z() << ',' << q.w() << ',' << report.min_distance << ',';
   if (std::isfinite(independent_min_distance)) out << independent_min_distance;
   out << ',' << (report.constraints_active ? 1 : 0) << ',' << std::setprecision(4) << output.total_time_us << ','
-      << output.ik_time_us << ',' << output.cds_time_us << ',' << closestPairName(model, report) << '\n';
+      << output.ik_time_us << ',' << output.cds_time_us << ',' << closestPairName(model, report) << ',';
+  if (std::isfinite(independent_min_chain_distance)) out << std::setprecision(9) << independent_min_chain_distance;
+  out << '\n';
 }
 
 }  // namespace cdik::tools

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -65,6 +66,9 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
         " the clearance along the first " + std::to_string(ik->path_poses) + " poses)";
   }
   core::Workspace workspace(model);
+  std::unique_ptr<BaselineController> baseline;
+  if (options.method != Method::kCdik)
+    baseline = std::make_unique<BaselineController>(model, options.method, options.damper);
   summary.initial_min_distance = core::sceneMinimumDistance(model, workspace, summary.initial_q, 1.0);
 
   const double dt = config.loopPeriod();
@@ -104,7 +108,8 @@ TrackerSummary runTracker(const core::SceneModel& model, const core::ControllerC
                              input.targets[c].w_S);
       }
     }
-    const core::StepStatus status = core::step(model, config, workspace, input, output);
+    const core::StepStatus status =
+        baseline ? baseline->step(config, input, output) : core::step(model, config, workspace, input, output);
     input.q = output.q_command;
     input.qd = output.qd_command;
     if (k < 0) continue;

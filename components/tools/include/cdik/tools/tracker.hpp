@@ -1,6 +1,6 @@
 #pragma once
-// Offline tracking: runs the very step() the DDS node runs, at the configured loop period in simulated time,
-// on a sampled trajectory (each cycle uses the latest sample with time <= now).
+// Offline tracking: runs the very step() the DDS node runs (or a baseline, baselines.hpp), at the configured loop
+// period in simulated time, on a sampled trajectory (each cycle uses the latest sample with time <= now).
 
 #include <functional>
 #include <optional>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cdik/core/motion_core.hpp"
+#include "cdik/tools/baselines.hpp"
 #include "cdik/tools/trajectory_csv.hpp"
 
 namespace cdik::tools {
@@ -23,6 +24,9 @@ struct TrackerOptions {
   double stamp_jitter = 0.0;
   double end_time = -1.0;                                          ///< s; < 0: the last sample's time
   const core::DynamicObstacleSource* dynamic_obstacles = nullptr;  ///< e.g. an OctoMap snapshot; may be null
+  /// What commands the robot: core::step(), or a baseline (the same start state; it ignores dynamic_obstacles).
+  Method method = Method::kCdik;
+  VelocityDamperOptions damper;  ///< for the velocity dampers
 };
 
 /// One cycle of one chain, as reported.
