@@ -22,15 +22,23 @@ domain=$((100 + $$ % 100))
 node_pid=""
 operator_pid=""
 listener_pid=""
+view_pid=""
 stop_demo_processes() {
-  for pid in $operator_pid $listener_pid $node_pid; do
+  for pid in $operator_pid $listener_pid $node_pid $view_pid; do
     if kill -0 "$pid" 2>/dev/null; then kill -TERM "$pid" 2>/dev/null || true; fi
   done
-  for pid in $operator_pid $listener_pid $node_pid; do wait "$pid" 2>/dev/null || true; done
+  for pid in $operator_pid $listener_pid $node_pid $view_pid; do wait "$pid" 2>/dev/null || true; done
 }
 trap stop_demo_processes EXIT
-"$node_dir/cdik_node" --domain "$domain" >"$out_dir/node.log" 2>&1 &
+# The defaults plus the visual topics, and cdik-view beside the node: the live 3D view (README "Live view").
+echo 'visual: {enabled: true}' >"$out_dir/node.yaml"
+"$node_dir/cdik_node" --config "$out_dir/node.yaml" --domain "$domain" >"$out_dir/node.log" 2>&1 &
 node_pid=$!
+"$build_dir/components/viewer/bin/cdik-view" --domain "$domain" --port "${CDIK_VIEW_PORT:-8080}" \
+  >"$out_dir/view.log" 2>&1 &
+view_pid=$!
+for _ in $(seq 50); do grep -q "cdik-view: open" "$out_dir/view.log" 2>/dev/null && break; sleep 0.2; done
+grep -h "cdik-view: open" "$out_dir/view.log" | sed 's/^/  live view: /' || echo "  (no live view: $out_dir/view.log)"
 "$node_dir/cdik-listener" --domain "$domain" --duration 10 --csv "$out_dir/commands.csv" \
   --summary-json "$out_dir/listener.json" >"$out_dir/listener.txt" 2>&1 &
 listener_pid=$!
@@ -45,6 +53,9 @@ kill -INT "$node_pid"
 node_status=0
 wait "$node_pid" || node_status=$?
 node_pid=""
+kill -TERM "$view_pid" 2>/dev/null || true
+wait "$view_pid" 2>/dev/null || true
+view_pid=""
 trap - EXIT
 cat "$out_dir/operator.txt"
 cat "$out_dir/listener.txt"

@@ -11,6 +11,7 @@ venv="${CDIK_VENV:-$root/.venv}"
 # The one list of Debian packages. Keep it sorted.
 debian_packages=(
   build-essential
+  chromium
   clang
   clang-format
   clang-tidy
