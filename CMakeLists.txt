@@ -37,6 +37,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Qhull REQUIRED)
+find_package(OpenSSL REQUIRED)  # DDS Security: the enclave's certificates checked at start-up (components/ros_dds)
 find_package(tinyxml2 REQUIRED)  # the scene URDF of /robot_description (components/visual)
 find_package(Threads REQUIRED)
 

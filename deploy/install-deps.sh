@@ -34,6 +34,7 @@ debian_packages=(
   liboctomap-dev
   libqhull-dev
   libspdlog-dev
+  libssl-dev
   libtinyxml2-dev
   liburdfdom-dev
   libxml2-utils

@@ -13,3 +13,6 @@ endif()
 # Against real ROS 2 (the Humble and Jazzy builds in ../shared/ros2-*/, skipped when absent): rclpy nodes and the
 # ros2 command line on both RMWs, the cdik_msgs ROS 2 package (issue 11).
 add_subdirectory(ros2)
+
+# The DDS Security keystore tool deploy/security/cdik-keystore.sh (issue 14).
+add_subdirectory(security)

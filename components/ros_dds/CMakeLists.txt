@@ -34,6 +34,7 @@ add_library(cdik_ros_dds SHARED
   src/node_graph.cpp
   src/participant.cpp
   src/qos.cpp
+  src/security.cpp
   src/raw_payload.cpp
   src/sedp_heartbeat_repeater.cpp
   src/unicast_udp_transport.cpp
@@ -45,7 +46,7 @@ target_include_directories(cdik_ros_dds
   PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>" "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>"
   PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 target_link_libraries(cdik_ros_dds PUBLIC cdik_msgs fastrtps fastcdr spdlog::spdlog Threads::Threads
-  PRIVATE cdik_ros_dds_humble_types)
+  PRIVATE cdik_ros_dds_humble_types OpenSSL::Crypto)
 
 install(TARGETS cdik_ros_dds LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -58,11 +59,24 @@ void addDdsOptions(CLI::App& app, DdsOptions& options) {
       ->check(CLI::Range(1.0, 2000.0));
   app.add_option("--deadline-allowance", options.deadline_allowance, "deadline jitter allowance, s")
       ->check(CLI::Range(0.0, 0.1));
+  app.add_option("--keystore", options.security.keystore, "SROS2 keystore: DDS Security on (ROS_SECURITY_KEYSTORE)");
+  app.add_option("--enclave", options.security.enclave, "the enclave in the keystore, e.g. /operator")
+      ->check([](const std::string& enclave) {
+        return enclave.empty() || enclave.front() != '/' ? "an absolute enclave name such as /operator" : "";
+      });
+  app.add_option_function<std::string>(
+         "--security-strategy",
+         [&options](const std::string& strategy) { options.security.enforce = strategy == "Enforce"; },
+         "Enforce (default: a missing file stops the tool) or Permissive")
+      ->check(CLI::IsMember({"Enforce", "Permissive"}));
 }
 
 AppParticipant::AppParticipant(const DdsOptions& options, const std::string& name) {
   node::dds::loadQosFile(node::dds::resolveQosFile(options.qos_file));
-  participant = node::dds::createParticipant(options.domain_id, options.participant_profile, name);
+  ros_dds::SecurityConfig security = options.security;
+  security.enabled = !security.keystore.empty();
+  security = ros_dds::applyRosSecurityEnvironment(security, [](const char* variable) { return std::getenv(variable); });
+  participant = node::dds::createParticipant(options.domain_id, options.participant_profile, name, security);
   try {
     publisher = node::dds::createPublisher(participant);
     subscriber = node::dds::createSubscriber(participant);

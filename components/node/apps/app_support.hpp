@@ -22,6 +22,9 @@ struct DdsOptions {
   std::string participant_profile = "cdik_participant";
   double loop_rate = 125.0;           ///< Hz: the node's loop rate (deadlines are derived from it)
   double deadline_allowance = 0.004;  ///< s, as the node's qos.deadline_allowance
+  /// DDS Security (--keystore, --enclave, --security-strategy; ROS_SECURITY_* apply over them): off unless a
+  /// keystore is given here or ROS_SECURITY_ENABLE=true.
+  ros_dds::SecurityConfig security;
 
   double deadline() const { return node::dds::derivedDeadline(1.0 / loop_rate, deadline_allowance); }
 };

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdlib>
 #include <optional>
 #include <set>
 #include <thread>
@@ -186,7 +187,15 @@ void CdikNode::Impl::checkAgainstScene() {
 void CdikNode::Impl::createEntities() {
   const std::string qos_file = dds::resolveQosFile(config.dds.qos_file);
   dds::loadQosFile(qos_file);
-  participant = dds::createParticipant(config.dds.domain_id, config.dds.participant_profile, config.node.name);
+  ros_dds::SecurityConfig security{config.security.enabled, config.security.keystore, config.security.enclave,
+                                   config.security.enforce};
+  security = ros_dds::applyRosSecurityEnvironment(security, [](const char* name) { return std::getenv(name); });
+  try {
+    participant =
+        dds::createParticipant(config.dds.domain_id, config.dds.participant_profile, config.node.name, security);
+  } catch (const ros_dds::SecurityError& error) {
+    throw NodeConfigError(config.source + ": security: " + error.what());
+  }
   entities = std::make_unique<ros_dds::DdsEntities>(participant, "cdik node " + config.node.name);
   // Every endpoint through one owner; the profile named in any failure.
   auto reader = [&](const std::string& topic, fdds::TypeSupport& type, const std::string& profile,

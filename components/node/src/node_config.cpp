@@ -308,6 +308,20 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   const Section status = root.child("status", {"rate"});
   config.status.rate = status.number("rate", config.status.rate, 0.0, 1000.0, true, "Hz");
 
+  const Section security = root.child("security", {"enabled", "keystore", "enclave", "strategy"});
+  config.security.enabled = security.boolean("enabled", config.security.enabled);
+  if (security.has("keystore")) {
+    const std::string keystore = security.text("keystore", "");
+    if (keystore.empty()) security.fail("keystore", "must not be empty (leave it out: ROS_SECURITY_KEYSTORE)");
+    config.security.keystore = resolveAgainst(base_dir, keystore);
+  }
+  config.security.enclave = security.text("enclave", config.security.enclave);
+  if (config.security.enclave.empty() || config.security.enclave.front() != '/') {
+    security.fail("enclave", "'" + config.security.enclave + "' must be an absolute enclave name such as /cdik");
+  }
+  config.security.enforce =
+      security.choice<bool>("strategy", config.security.enforce, {{"enforce", true}, {"permissive", false}});
+
   const Section visual = root.child("visual", {"enabled", "rate", "map_period", "max_map_boxes", "topics", "qos"});
   config.visual.enabled = visual.boolean("enabled", config.visual.enabled);
   config.visual.rate = visual.number("rate", config.visual.rate, 0.0, 125.0, true, "Hz");
@@ -394,7 +408,7 @@ NodeConfig parseNodeConfig(const std::string& yaml_text, const std::string& sour
   }
   const Section root(document, "", source,
                      {"scene", "node", "dds", "topics", "qos", "loop", "state", "startup", "input", "command",
-                      "controller_output", "status", "visual", "obstacles", "logging", "parameters"});
+                      "controller_output", "status", "security", "visual", "obstacles", "logging", "parameters"});
   try {
     readConfig(root, base_dir, config);
   } catch (const YAML::Exception& error) {

@@ -73,6 +73,7 @@ input: {max_pose_age: 0, quaternion_tolerance: 0.01}
 command: {joint_name_prefix: chain, stamp: target}
 controller_output: {enabled: true, topic: /fvc/commands, interface: velocity}
 status: {rate: 10}
+security: {enabled: true, keystore: keys, enclave: /robots/cdik, strategy: permissive}
 visual: {enabled: true, rate: 15, map_period: 5, max_map_boxes: 100, topics: {markers: /view/markers},
          qos: {tf_writer: my_tf}}
 obstacles: {enabled: false, on_stale: hold}
@@ -96,6 +97,10 @@ parameters: {clearance: 0.02, pgs_max_iterations: 50}
   EXPECT_EQ(config.command.stamp, CommandStamp::kTarget);
   EXPECT_EQ(config.controller_output.interface, ControllerInterface::kVelocity);
   EXPECT_EQ(config.obstacles.on_stale, StaleMapPolicy::kHold);
+  EXPECT_TRUE(config.security.enabled);
+  EXPECT_EQ(config.security.keystore, "./keys");
+  EXPECT_EQ(config.security.enclave, "/robots/cdik");
+  EXPECT_FALSE(config.security.enforce);
   EXPECT_TRUE(config.visual.enabled);
   EXPECT_DOUBLE_EQ(config.visual.rate, 15.0);
   EXPECT_DOUBLE_EQ(config.visual.map_period, 5.0);
@@ -133,6 +138,8 @@ TEST(NodeConfig, NumbersNameTheValueAndTheRange) {
   expectError("input: {max_pose_age: -1}\n", {"input.max_pose_age", "-1", "[0, 3600] s"});
   expectError("state: {timeout: fast}\n", {"state.timeout", "'fast'", "not a finite number"});
   expectError("dds: {domain_id: 1.5}\n", {"dds.domain_id", "'1.5'", "not an integer"});
+  expectError("security: {enclave: cdik}\n", {"security.enclave", "'cdik'", "absolute"});
+  expectError("security: {strategy: lax}\n", {"security.strategy", "'lax'", "enforce, permissive"});
   expectError("visual: {rate: 200}\n", {"visual.rate", "200", "(0, 125] Hz"});
   expectError("visual: {topics: {tf: tf}}\n", {"visual.topics.tf", "not absolute"});
   expectError("visual: {qos: {markers_writer: \"\"}}\n", {"visual.qos.markers_writer", "must name a profile"});

@@ -14,6 +14,7 @@
 #include "cdik/ros_dds/diagnostics.hpp"
 #include "cdik/ros_dds/discovery.hpp"
 #include "cdik/ros_dds/qos.hpp"
+#include "cdik/ros_dds/security.hpp"
 #include "unicast_udp_transport.hpp"
 
 namespace cdik::ros_dds {
@@ -99,9 +100,10 @@ fdds::DomainParticipantQos participantQos(const std::string& profile, const std:
   return qos;
 }
 
-fdds::DomainParticipant* createParticipant(int domain_id, const std::string& profile, const std::string& name,
-                                           const std::string& enclave) {
-  fdds::DomainParticipantQos qos = participantQos(profile, name, enclave);
+namespace {
+
+fdds::DomainParticipant* createWithQos(int domain_id, const std::string& profile, const std::string& name,
+                                       const fdds::DomainParticipantQos& qos) {
   // The discovery monitor is the listener from the start: a peer discovered before it was set would be missed.
   std::unique_ptr<ParticipantDiscovery> discovery(detail::newDiscovery());
   fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(
@@ -112,6 +114,26 @@ fdds::DomainParticipant* createParticipant(int domain_id, const std::string& pro
   }
   detail::registerDiscovery(participant, discovery.release());
   return participant;
+}
+
+}  // namespace
+
+fdds::DomainParticipant* createParticipant(int domain_id, const std::string& profile, const std::string& name,
+                                           const std::string& enclave) {
+  return createWithQos(domain_id, profile, name, participantQos(profile, name, enclave));
+}
+
+fdds::DomainParticipant* createParticipant(int domain_id, const std::string& profile, const std::string& name,
+                                           const SecurityConfig& security) {
+  // rcl's enclave is "/" unless one is given; a plaintext node keeps it.
+  fdds::DomainParticipantQos qos = participantQos(profile, name, security.enabled ? security.enclave : "/");
+  const std::string unsecured = applySecurity(security, qos);  // throws SecurityError naming the file
+  if (!unsecured.empty()) spdlog::warn("DDS security: {}", unsecured);
+  if (security.enabled && unsecured.empty()) {
+    spdlog::info("DDS security: enclave {} from {} (authentication, access control, encryption by its governance)",
+                 security.enclave, enclaveFolder(security));
+  }
+  return createWithQos(domain_id, profile, name, qos);
 }
 
 void deleteParticipant(fdds::DomainParticipant* participant) {

@@ -154,6 +154,15 @@ struct NodeConfig {
     double rate = 25.0;  ///< Hz
   } status;
 
+  /// DDS Security from an SROS2 keystore (cdik/ros_dds/security.hpp); ROS 2's ROS_SECURITY_* variables apply
+  /// over these when the node starts.
+  struct Security {
+    bool enabled = false;  ///< plaintext by default (development)
+    std::string keystore;  ///< the keystore folder; relative: to the config file
+    std::string enclave = "/cdik";
+    bool enforce = true;  ///< strategy: enforce (a missing file stops the start) or permissive
+  } security;
+
   /// The visual topics (visual_publisher.hpp): /robot_description, /tf_static, /tf, the markers.
   struct Visual {
     bool enabled = false;

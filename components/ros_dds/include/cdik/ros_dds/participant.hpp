@@ -8,11 +8,18 @@
 
 #include <string>
 
+#include "cdik/ros_dds/security.hpp"
+
 namespace cdik::ros_dds {
 
 /// Throws std::runtime_error when the profile is unknown, names an unknown transport, or creation fails.
 eprosima::fastdds::dds::DomainParticipant* createParticipant(int domain_id, const std::string& profile,
                                                              const std::string& name, const std::string& enclave = "/");
+
+/// The same with DDS Security from an SROS2 keystore (security.hpp); `security.enclave` is also the USER_DATA
+/// enclave. Throws SecurityError naming the file and the reason when the enclave cannot be used.
+eprosima::fastdds::dds::DomainParticipant* createParticipant(int domain_id, const std::string& profile,
+                                                             const std::string& name, const SecurityConfig& security);
 
 /// The profile's participant QoS with its transports applied and the ROS 2 USER_DATA set (what
 /// createParticipant() uses; for callers that adjust it further).
