@@ -47,7 +47,7 @@ foreach(entry IN LISTS cdik_interop_cases)
   list(GET fields 1 name)
   list(GET fields 2 lock)
   add_test(NAME cdik_interop.${name}
-    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_interop.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${selector}")
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${selector}" "pytest,cyclonedds")
   set_tests_properties(cdik_interop.${name} PROPERTIES
     SKIP_RETURN_CODE 77
     TIMEOUT 150

@@ -22,8 +22,7 @@ foreach(case IN ITEMS
     test_governance
     test_fastdds_creates_secured_participants)
   add_test(NAME security.keystore.${case}
-    COMMAND bash "${PROJECT_SOURCE_DIR}/components/node/tests/run_pytest.sh" "${CDIK_VENV}" "${cdik_security_test}"
-            "${case}")
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${cdik_security_test}::${case}")
   set_tests_properties(security.keystore.${case} PROPERTIES
     SKIP_RETURN_CODE 77
     TIMEOUT 120
@@ -39,8 +38,7 @@ foreach(case IN ITEMS
     test_no_plaintext_pose_on_the_wire_when_secured
     test_an_unusable_enclave_stops_the_node_with_the_reason)
   add_test(NAME security.node.${case}
-    COMMAND bash "${PROJECT_SOURCE_DIR}/components/node/tests/run_pytest.sh" "${CDIK_VENV}" "${cdik_secured_node_test}"
-            "${case}")
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${cdik_secured_node_test}::${case}" "pytest,cyclonedds")
   set_tests_properties(security.node.${case} PROPERTIES
     SKIP_RETURN_CODE 77
     TIMEOUT 180

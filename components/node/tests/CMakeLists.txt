@@ -35,13 +35,12 @@ add_executable(cdik_node_test_map_publisher map_publisher.cpp ../apps/app_suppor
 cdik_strict_warnings(cdik_node_test_map_publisher)
 target_link_libraries(cdik_node_test_map_publisher PRIVATE cdik_node_lib octomap octomath CLI11::CLI11)
 
-# One ctest per pytest case of FILE: NAME_PREFIX.<case>, run from the project's venv by run_pytest.sh (exit 77:
+# One ctest per pytest case of FILE: NAME_PREFIX.<case>, run from the project's venv by tests/run_venv_pytest.sh (exit 77:
 # skipped); ENV adds to the environment every case gets (the executables under test, the source folder).
 function(cdik_node_pytest_cases name_prefix file timeout labels env)
   foreach(case IN LISTS ARGN)
     add_test(NAME ${name_prefix}.${case}
-      COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${file}"
-              "${case}")
+      COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${file}::${case}")
     set_tests_properties(${name_prefix}.${case} PROPERTIES
       SKIP_RETURN_CODE 77
       TIMEOUT ${timeout}

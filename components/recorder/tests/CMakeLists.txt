@@ -1,4 +1,4 @@
-# The recorder's tests: pytest from the project's venv (run_pytest.sh: exit 77, skipped, without it). DDS
+# The recorder's tests: pytest from the project's venv (tests/run_venv_pytest.sh: exit 77, skipped, without it). DDS
 # domains 230..232 are theirs (Cyclone's default port mapping ends at domain 232): 230 the live recording, 231
 # the replay, 232 the offline conversion's read-back (no DDS) and the unit cases (none on the wire).
 set(cdik_recorder_test_env
@@ -29,7 +29,8 @@ foreach(entry IN LISTS cdik_recorder_cases)
   list(GET fields 4 lock)
   string(REPLACE "," ";" labels "${labels}")
   add_test(NAME cdik_recorder.${name}
-    COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${selector}")
+    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${CMAKE_CURRENT_SOURCE_DIR}/${selector}"
+            "pytest,cyclonedds,mcap,mcap_ros2,yaml")
   set_tests_properties(cdik_recorder.${name} PROPERTIES
     SKIP_RETURN_CODE 77
     TIMEOUT ${timeout}
