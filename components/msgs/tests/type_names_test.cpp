@@ -16,6 +16,9 @@
 #include "geometry_msgs/msg/PosePubSubTypes.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/QuaternionPubSubTypes.h"
+#include "geometry_msgs/msg/TransformPubSubTypes.h"
+#include "geometry_msgs/msg/TransformStampedPubSubTypes.h"
+#include "geometry_msgs/msg/Vector3PubSubTypes.h"
 #include "octomap_msgs/msg/OctomapPubSubTypes.h"
 #include "octomap_msgs/msg/OctomapWithPosePubSubTypes.h"
 #include "rcl_interfaces/msg/FloatingPointRangePubSubTypes.h"
@@ -35,11 +38,19 @@
 #include "rmw_dds_common/msg/GidPubSubTypes.h"
 #include "rmw_dds_common/msg/NodeEntitiesInfoPubSubTypes.h"
 #include "rmw_dds_common/msg/ParticipantEntitiesInfoPubSubTypes.h"
+#include "sensor_msgs/msg/CompressedImagePubSubTypes.h"
 #include "sensor_msgs/msg/JointStatePubSubTypes.h"
+#include "std_msgs/msg/ColorRGBAPubSubTypes.h"
 #include "std_msgs/msg/Float64MultiArrayPubSubTypes.h"
 #include "std_msgs/msg/HeaderPubSubTypes.h"
 #include "std_msgs/msg/MultiArrayDimensionPubSubTypes.h"
 #include "std_msgs/msg/MultiArrayLayoutPubSubTypes.h"
+#include "std_msgs/msg/StringPubSubTypes.h"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
+#include "visualization_msgs/msg/MarkerArrayPubSubTypes.h"
+#include "visualization_msgs/msg/MarkerPubSubTypes.h"
+#include "visualization_msgs/msg/MeshFilePubSubTypes.h"
+#include "visualization_msgs/msg/UVCoordinatePubSubTypes.h"
 
 namespace {
 
@@ -118,6 +129,18 @@ std::vector<RegisteredName> AllGeneratedTypes() {
       NameOf<rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_PubSubType>(
           "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"),
 
+      NameOf<std_msgs::msg::dds_::String_PubSubType>("std_msgs::msg::dds_::String_"),
+      NameOf<std_msgs::msg::dds_::ColorRGBA_PubSubType>("std_msgs::msg::dds_::ColorRGBA_"),
+      NameOf<geometry_msgs::msg::dds_::Vector3_PubSubType>("geometry_msgs::msg::dds_::Vector3_"),
+      NameOf<geometry_msgs::msg::dds_::Transform_PubSubType>("geometry_msgs::msg::dds_::Transform_"),
+      NameOf<geometry_msgs::msg::dds_::TransformStamped_PubSubType>("geometry_msgs::msg::dds_::TransformStamped_"),
+      NameOf<tf2_msgs::msg::dds_::TFMessage_PubSubType>("tf2_msgs::msg::dds_::TFMessage_"),
+      NameOf<sensor_msgs::msg::dds_::CompressedImage_PubSubType>("sensor_msgs::msg::dds_::CompressedImage_"),
+      NameOf<visualization_msgs::msg::dds_::UVCoordinate_PubSubType>("visualization_msgs::msg::dds_::UVCoordinate_"),
+      NameOf<visualization_msgs::msg::dds_::MeshFile_PubSubType>("visualization_msgs::msg::dds_::MeshFile_"),
+      NameOf<visualization_msgs::msg::dds_::Marker_PubSubType>("visualization_msgs::msg::dds_::Marker_"),
+      NameOf<visualization_msgs::msg::dds_::MarkerArray_PubSubType>("visualization_msgs::msg::dds_::MarkerArray_"),
+
       NameOf<cdik_msgs::msg::dds_::ChainStatus_PubSubType>("cdik_msgs::msg::dds_::ChainStatus_"),
       NameOf<cdik_msgs::msg::dds_::Status_PubSubType>("cdik_msgs::msg::dds_::Status_"),
       NameOf<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType>("cdik_msgs::msg::dds_::ParameterUpdateResult_"),
@@ -162,7 +185,7 @@ TEST(TypeNames, ListCoversEveryIdlFile) {
   }
   EXPECT_EQ(listed_names.size(), listed.size()) << "two entries name the same type";
   EXPECT_EQ(listed_names, NamesImpliedByIdlTree());
-  EXPECT_EQ(listed.size(), 39u);  // 27 messages + 6 services x 2
+  EXPECT_EQ(listed.size(), 50u);  // 38 messages + 6 services x 2
 }
 
 }  // namespace

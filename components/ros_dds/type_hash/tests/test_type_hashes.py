@@ -28,6 +28,9 @@ JAZZY_TARBALL = SHARED / 'ros2-jazzy' / 'ros2-jazzy-min-debian12-amd64.tar.xz'
 JAZZY_JSON_MEMBER = re.compile(r'(?:[^/]+/)*share/([^/]+)/(msg|srv)/([^/]+)\.json')
 RIHS01 = re.compile(r'RIHS01_[0-9a-f]{64}')
 CDIK_PACKAGES = {'cdik_msgs'}  # cdik's own: not in the Jazzy tree
+# ROS 2 packages the minimal Jazzy build in ../shared leaves out (the visual topics' types): hashed by the same code,
+# with no reference to compare with here; the types they are made of (std_msgs, geometry_msgs, sensor_msgs) are.
+NOT_IN_THE_JAZZY_TREE = {'tf2_msgs', 'visualization_msgs'}
 
 # A few hashes copied from Jazzy's JSON files, so the core cases are checked even without ../shared.
 KNOWN_JAZZY_HASHES = {
@@ -115,7 +118,8 @@ def test_hashes_match_jazzy(ours, jazzy):
     checked, mismatches, missing = [], [], []
     for name, value in sorted(ours.items()):
         if name.split('/')[0] not in packages:
-            assert name.split('/')[0] in CDIK_PACKAGES, f'{name}: its package is not in the Jazzy tree'
+            assert name.split('/')[0] in CDIK_PACKAGES | NOT_IN_THE_JAZZY_TREE, \
+                f'{name}: its package is not in the Jazzy tree'
             continue
         if name not in hashes:
             missing.append(name)
@@ -126,7 +130,7 @@ def test_hashes_match_jazzy(ours, jazzy):
     assert not missing, f'types of Jazzy packages that Jazzy does not have (misnamed?): {missing}'
     assert not mismatches, 'hashes differ from Jazzy:\n' + '\n'.join(mismatches)
     # Everything but cdik_msgs is compared (service_msgs/msg/ServiceEventInfo is in the tarball too).
-    assert len(checked) == len([n for n in ours if n.split('/')[0] not in CDIK_PACKAGES])
+    assert len(checked) == len([n for n in ours if n.split('/')[0] not in CDIK_PACKAGES | NOT_IN_THE_JAZZY_TREE])
 
 
 def test_descriptions_match_jazzy(our_descriptions, jazzy):
