@@ -30,18 +30,20 @@ foreach(case IN ITEMS
     ENVIRONMENT "CDIK_SHARED_DIR=${CDIK_SHARED_DIR};CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# The secured node against the project's tools with enclaves: who sees and moves it, no plaintext pose on the wire,
-# the start-up refusals (test_secured_node.py; the interop suite's executables and domains 218..219).
-set(cdik_secured_node_test "${CMAKE_CURRENT_SOURCE_DIR}/test_secured_node.py")
-foreach(case IN ITEMS
-    test_only_authenticated_participants_see_or_move_the_node
-    test_no_plaintext_pose_on_the_wire_when_secured
-    test_an_unusable_enclave_stops_the_node_with_the_reason)
-  add_test(NAME security.node.${case}
-    COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${cdik_secured_node_test}::${case}" "pytest,cyclonedds")
-  set_tests_properties(security.node.${case} PROPERTIES
-    SKIP_RETURN_CODE 77
-    TIMEOUT 180
-    LABELS "integration;security"
-    ENVIRONMENT "CDIK_SHARED_DIR=${CDIK_SHARED_DIR};CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>;CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>;CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>")
-endforeach()
+if(CDIK_BUILD_NODE)
+  # The secured node against the project's tools with enclaves: who sees and moves it, no plaintext pose on the wire,
+  # the start-up refusals (test_secured_node.py; the interop suite's executables and domains 218..219).
+  set(cdik_secured_node_test "${CMAKE_CURRENT_SOURCE_DIR}/test_secured_node.py")
+  foreach(case IN ITEMS
+      test_only_authenticated_participants_see_or_move_the_node
+      test_no_plaintext_pose_on_the_wire_when_secured
+      test_an_unusable_enclave_stops_the_node_with_the_reason)
+    add_test(NAME security.node.${case}
+      COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${cdik_secured_node_test}::${case}" "pytest,cyclonedds")
+    set_tests_properties(security.node.${case} PROPERTIES
+      SKIP_RETURN_CODE 77
+      TIMEOUT 180
+      LABELS "integration;security"
+      ENVIRONMENT "CDIK_SHARED_DIR=${CDIK_SHARED_DIR};CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_OPERATOR_EXE=$<TARGET_FILE:cdik-operator>;CDIK_LISTENER_EXE=$<TARGET_FILE:cdik-listener>;CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>;CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>;CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>")
+  endforeach()
+endif()
