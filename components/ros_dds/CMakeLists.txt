@@ -28,6 +28,7 @@ cdik_generate_type_hashes(cdik_ros_dds_type_hashes_cpp "${PROJECT_SOURCE_DIR}/id
 add_library(cdik_ros_dds SHARED
   src/diagnostics.cpp
   src/discovery.cpp
+  src/fastdds_log.cpp
   src/entities.cpp
   src/guid.cpp
   src/names.cpp

@@ -4,6 +4,8 @@
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 
+#include <spdlog/spdlog.h>
+
 #include <memory>
 #include <string>
 
@@ -51,6 +53,21 @@ void ParticipantDiscovery::on_publisher_discovery(fdds::DomainParticipant*, Writ
   }
   for (const auto& observer : observers) observer(peer);
 }
+
+#if HAVE_SECURITY
+void ParticipantDiscovery::onParticipantAuthentication(fdds::DomainParticipant* participant,
+                                                       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  const std::string local = participant != nullptr ? participant->get_qos().name().to_string() : std::string();
+  if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) {
+    spdlog::warn(
+        "DDS security refused: participant {}: its authentication failed or its permissions do not admit "
+        "it to this domain; {} matches none of its endpoints",
+        formatGuid(info.guid), local);
+  } else {
+    spdlog::debug("DDS security: participant {} authenticated by {}", formatGuid(info.guid), local);
+  }
+}
+#endif
 
 Vendor ParticipantDiscovery::vendorOf(const GuidPrefix_t& participant) const {
   std::lock_guard<std::mutex> lock(mutex_);

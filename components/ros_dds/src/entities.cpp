@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "cdik/ros_dds/diagnostics.hpp"
+#include "cdik/ros_dds/fastdds_log.hpp"
 #include "cdik/ros_dds/names.hpp"
 #include "cdik/ros_dds/qos.hpp"
 #include "cdik/ros_dds/type_hash.hpp"
@@ -76,6 +77,7 @@ fdds::DataWriter* createWriter(fdds::Publisher* publisher, fdds::Topic* topic, c
     throw std::runtime_error("cannot create the DDS writer of " + topic->get_name() + " (" + topic->get_type_name() +
                              ") with profile '" + profile + "'");
   }
+  nameLocalEndpoint(writer->guid(), topic->get_name());
   return writer;
 }
 
@@ -88,6 +90,7 @@ fdds::DataReader* createReader(fdds::Subscriber* subscriber, fdds::Topic* topic,
     throw std::runtime_error("cannot create the DDS reader of " + topic->get_name() + " (" + topic->get_type_name() +
                              ") with profile '" + profile + "'");
   }
+  nameLocalEndpoint(reader->guid(), topic->get_name());
   return reader;
 }
 
@@ -162,6 +165,7 @@ fdds::DataWriter* DdsEntities::createWriterOfType(const std::string& topic_name,
       publisher()->create_datawriter(writer_topic, announce_type_hash ? withTypeHash(qos, type_name) : qos, listener,
                                      listener ? mask : fdds::StatusMask::none());
   if (!writer) fail("cannot create a DataWriter on " + topic_name + " (" + type_name + ")");
+  nameLocalEndpoint(writer->guid(), topic_name);
   writers_.push_back(writer);
   return writer;
 }
@@ -175,6 +179,7 @@ fdds::DataReader* DdsEntities::createReaderOfType(const std::string& topic_name,
       subscriber()->create_datareader(reader_topic, announce_type_hash ? withTypeHash(qos, type_name) : qos, listener,
                                       listener ? mask : fdds::StatusMask::none());
   if (!reader) fail("cannot create a DataReader on " + topic_name + " (" + type_name + ")");
+  nameLocalEndpoint(reader->guid(), topic_name);
   readers_.push_back(reader);
   return reader;
 }
@@ -185,6 +190,7 @@ void DdsEntities::deleteWriter(fdds::DataWriter* writer) {
   fdds::Topic* writer_topic = writer->get_topic();
   const std::string type_name = writer_topic->get_type_name();
   writer->set_listener(nullptr);
+  forgetLocalEndpoint(writer->guid());
   publisher_->delete_datawriter(writer);
   writers_.erase(found);
   const auto topic_it = std::find(created_topics_.begin(), created_topics_.end(), writer_topic);
@@ -201,8 +207,14 @@ void DdsEntities::deleteAll() {
   // Listeners first: a callback must not run into an entity that is being deleted.
   for (fdds::DataWriter* writer : writers_) writer->set_listener(nullptr);
   for (fdds::DataReader* reader : readers_) reader->set_listener(nullptr);
-  for (auto it = writers_.rbegin(); it != writers_.rend(); ++it) publisher_->delete_datawriter(*it);
-  for (auto it = readers_.rbegin(); it != readers_.rend(); ++it) subscriber_->delete_datareader(*it);
+  for (auto it = writers_.rbegin(); it != writers_.rend(); ++it) {
+    forgetLocalEndpoint((*it)->guid());
+    publisher_->delete_datawriter(*it);
+  }
+  for (auto it = readers_.rbegin(); it != readers_.rend(); ++it) {
+    forgetLocalEndpoint((*it)->guid());
+    subscriber_->delete_datareader(*it);
+  }
   writers_.clear();
   readers_.clear();
   if (publisher_) participant_->delete_publisher(publisher_);

@@ -13,6 +13,7 @@
 
 #include "cdik/ros_dds/diagnostics.hpp"
 #include "cdik/ros_dds/discovery.hpp"
+#include "cdik/ros_dds/fastdds_log.hpp"
 #include "cdik/ros_dds/qos.hpp"
 #include "cdik/ros_dds/security.hpp"
 #include "unicast_udp_transport.hpp"
@@ -104,6 +105,7 @@ namespace {
 
 fdds::DomainParticipant* createWithQos(int domain_id, const std::string& profile, const std::string& name,
                                        const fdds::DomainParticipantQos& qos) {
+  routeFastDdsLogToSpdlog();
   // The discovery monitor is the listener from the start: a peer discovered before it was set would be missed.
   std::unique_ptr<ParticipantDiscovery> discovery(detail::newDiscovery());
   fdds::DomainParticipant* participant = fdds::DomainParticipantFactory::get_instance()->create_participant(

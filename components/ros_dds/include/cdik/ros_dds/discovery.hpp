@@ -33,6 +33,12 @@ class ParticipantDiscovery final : public eprosima::fastdds::dds::DomainParticip
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+#if HAVE_SECURITY
+  /// Logs each remote participant a secured participant refuses (authentication or its permissions failed:
+  /// no certificate, another CA, an expired one) and, at debug level, each it authenticates.
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+#endif
 
   /// The vendor of a discovered participant (kUnknown when not, or no longer, discovered).
   Vendor vendorOf(const eprosima::fastrtps::rtps::GuidPrefix_t& participant) const;
