@@ -9,6 +9,7 @@
 
 #include "cdik/parameters/parameter_client.hpp"
 #include "cdik/parameters/ros_names.hpp"
+#include "cdik/ros_dds/security.hpp"
 #include "param_commands.hpp"
 
 namespace {
@@ -45,6 +46,13 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "seconds to wait for the services and for each reply")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  // DDS Security as the node's tools take it (ROS_SECURITY_* apply over the options).
+  cdik::ros_dds::SecurityConfig security;
+  std::string strategy = "Enforce";
+  app.add_option("--keystore", security.keystore, "SROS2 keystore: DDS Security on (ROS_SECURITY_KEYSTORE)");
+  app.add_option("--enclave", security.enclave, "the enclave in the keystore, e.g. /supervisor")->capture_default_str();
+  app.add_option("--security-strategy", strategy, "Enforce (a missing file stops the tool) or Permissive")
+      ->check(CLI::IsMember({"Enforce", "Permissive"}));
   app.require_subcommand(1);
 
   std::vector<std::string> names;
@@ -72,6 +80,16 @@ int main(int argc, char** argv) {
   }
   fastdds::DomainParticipantQos participant_qos = fastdds::PARTICIPANT_QOS_DEFAULT;
   participant_qos.name("cdik-param");
+  security.enabled = !security.keystore.empty();
+  security.enforce = strategy == "Enforce";
+  security = cdik::ros_dds::applyRosSecurityEnvironment(security, [](const char* name) { return std::getenv(name); });
+  try {
+    const std::string unsecured = cdik::ros_dds::applySecurity(security, participant_qos);
+    if (!unsecured.empty()) std::cerr << "cdik-param: DDS security off: " << unsecured << "\n";
+  } catch (const cdik::ros_dds::SecurityError& error) {
+    std::cerr << "cdik-param: security: " << error.what() << "\n";
+    return cli::kUsage;
+  }
   fastdds::DomainParticipant* participant =
       fastdds::DomainParticipantFactory::get_instance()->create_participant(domain, participant_qos);
   if (!participant) {
@@ -79,8 +97,18 @@ int main(int argc, char** argv) {
     return cli::kNoServer;
   }
   int code = cli::kOk;
-  {
-    ParameterClient client(participant, fqn);
+  std::unique_ptr<ParameterClient> made;
+  try {
+    made = std::make_unique<ParameterClient>(participant, fqn, servicesFor(command));
+  } catch (const std::runtime_error& error) {
+    // With DDS Security, what the enclave's permissions do not allow it to publish or read.
+    std::cerr << "cdik-param: " << error.what()
+              << (security.enabled ? " (the enclave " + security.enclave + "'s permissions refuse it)" : std::string())
+              << "\n";
+    code = cli::kRefused;
+  }
+  if (made) {
+    ParameterClient& client = *made;
     const auto timeout = std::chrono::milliseconds(static_cast<long>(timeout_s * 1000.0));
     if (!client.waitForServices(timeout, servicesFor(command))) {
       std::cerr << "cdik-param: no parameter server " << fqn << " answered on DDS domain " << domain << " within "
@@ -96,6 +124,7 @@ int main(int argc, char** argv) {
       if (command == "dump") code = cli::dumpCommand(context);
     }
   }
+  made.reset();  // its endpoints before the participant
   participant->delete_contained_entities();
   fastdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
   return code;

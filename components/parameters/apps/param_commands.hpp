@@ -15,7 +15,8 @@ enum ExitCode : int {
   kOk = 0,
   kRejected = 1,  ///< a set was refused, or a name is not declared
   kNoServer = 2,  ///< no server matched, or it did not answer in time
-  kUsage = 3,     ///< the arguments make no request
+  kUsage = 3,     ///< the arguments make no request (or the security set-up cannot be used)
+  kRefused = 4,   ///< the services' endpoints cannot be created (DDS Security: the enclave may not use them)
 };
 
 struct CommandContext {

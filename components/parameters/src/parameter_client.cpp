@@ -1,6 +1,8 @@
 #include "cdik/parameters/parameter_client.hpp"
 
 #include <algorithm>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 
 #include "cdik/parameters/ros_names.hpp"
@@ -13,39 +15,64 @@ namespace cdik::parameters {
 using namespace detail;
 
 struct ParameterClient::Impl {
-  Impl(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn)
-      : dds(participant, "parameter client of " + node_fqn),
-        list(dds, node_fqn),
-        get(dds, node_fqn),
-        set(dds, node_fqn),
-        set_atomically(dds, node_fqn),
-        describe(dds, node_fqn),
-        get_types(dds, node_fqn) {}
+  Impl(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn,
+       const std::vector<std::string>& services)
+      : dds(participant, "parameter client of " + node_fqn) {
+    for (const std::string& service : services.empty() ? parameterServiceNames() : services) {
+      if (service == ListParametersService::kName)
+        list.emplace(dds, node_fqn);
+      else if (service == GetParametersService::kName)
+        get.emplace(dds, node_fqn);
+      else if (service == SetParametersService::kName)
+        set.emplace(dds, node_fqn);
+      else if (service == SetParametersAtomicallyService::kName)
+        set_atomically.emplace(dds, node_fqn);
+      else if (service == DescribeParametersService::kName)
+        describe.emplace(dds, node_fqn);
+      else if (service == GetParameterTypesService::kName)
+        get_types.emplace(dds, node_fqn);
+      else
+        throw std::invalid_argument("no parameter service named '" + service + "'");
+    }
+  }
 
   ~Impl() { dds.deleteAll(); }
 
+  template <typename Client>
+  static bool matched(const std::optional<Client>& client) {
+    return client && client->matched();
+  }
+
   bool matched(const std::string& service) const {
-    if (service == ListParametersService::kName) return list.matched();
-    if (service == GetParametersService::kName) return get.matched();
-    if (service == SetParametersService::kName) return set.matched();
-    if (service == SetParametersAtomicallyService::kName) return set_atomically.matched();
-    if (service == DescribeParametersService::kName) return describe.matched();
-    if (service == GetParameterTypesService::kName) return get_types.matched();
+    if (service == ListParametersService::kName) return matched(list);
+    if (service == GetParametersService::kName) return matched(get);
+    if (service == SetParametersService::kName) return matched(set);
+    if (service == SetParametersAtomicallyService::kName) return matched(set_atomically);
+    if (service == DescribeParametersService::kName) return matched(describe);
+    if (service == GetParameterTypesService::kName) return matched(get_types);
     throw std::invalid_argument("no parameter service named '" + service + "'");
   }
 
+  /// The client of a service this ParameterClient was made for (std::logic_error otherwise).
+  template <typename Client>
+  static Client& made(std::optional<Client>& client, const char* service) {
+    if (!client) throw std::logic_error(std::string("this parameter client was not made for ") + service);
+    return *client;
+  }
+
   ros_dds::DdsEntities dds;
-  ros_dds::ServiceClient<ListParametersService> list;
-  ros_dds::ServiceClient<GetParametersService> get;
-  ros_dds::ServiceClient<SetParametersService> set;
-  ros_dds::ServiceClient<SetParametersAtomicallyService> set_atomically;
-  ros_dds::ServiceClient<DescribeParametersService> describe;
-  ros_dds::ServiceClient<GetParameterTypesService> get_types;
+  std::optional<ros_dds::ServiceClient<ListParametersService>> list;
+  std::optional<ros_dds::ServiceClient<GetParametersService>> get;
+  std::optional<ros_dds::ServiceClient<SetParametersService>> set;
+  std::optional<ros_dds::ServiceClient<SetParametersAtomicallyService>> set_atomically;
+  std::optional<ros_dds::ServiceClient<DescribeParametersService>> describe;
+  std::optional<ros_dds::ServiceClient<GetParameterTypesService>> get_types;
   ros_dds::RequesterCounters counters;
 };
 
-ParameterClient::ParameterClient(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn)
-    : impl_(std::make_unique<Impl>(participant, node_fqn)) {}
+ParameterClient::ParameterClient(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn,
+                                 const std::vector<std::string>& services)
+    : impl_(std::make_unique<Impl>(participant, node_fqn, services)) {}
 
 ParameterClient::~ParameterClient() = default;
 
@@ -67,7 +94,7 @@ std::optional<rcl_interfaces::msg::dds_::ListParametersResult_> ParameterClient:
   ListParametersService::Request request;
   request.prefixes(prefixes);
   request.depth(depth);
-  auto response = impl_->list.call(request, timeout, impl_->counters);
+  auto response = Impl::made(impl_->list, ListParametersService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->result();
 }
@@ -76,7 +103,7 @@ std::optional<std::vector<rcl_interfaces::msg::dds_::ParameterValue_>> Parameter
     const std::vector<std::string>& names, Duration timeout) {
   GetParametersService::Request request;
   request.names(names);
-  auto response = impl_->get.call(request, timeout, impl_->counters);
+  auto response = Impl::made(impl_->get, GetParametersService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->values();
 }
@@ -85,7 +112,7 @@ std::optional<std::vector<rcl_interfaces::msg::dds_::SetParametersResult_>> Para
     const std::vector<rcl_interfaces::msg::dds_::Parameter_>& parameters, Duration timeout) {
   SetParametersService::Request request;
   request.parameters(parameters);
-  auto response = impl_->set.call(request, timeout, impl_->counters);
+  auto response = Impl::made(impl_->set, SetParametersService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->results();
 }
@@ -94,7 +121,8 @@ std::optional<rcl_interfaces::msg::dds_::SetParametersResult_> ParameterClient::
     const std::vector<rcl_interfaces::msg::dds_::Parameter_>& parameters, Duration timeout) {
   SetParametersAtomicallyService::Request request;
   request.parameters(parameters);
-  auto response = impl_->set_atomically.call(request, timeout, impl_->counters);
+  auto response =
+      Impl::made(impl_->set_atomically, SetParametersAtomicallyService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->result();
 }
@@ -103,7 +131,7 @@ std::optional<std::vector<rcl_interfaces::msg::dds_::ParameterDescriptor_>> Para
     const std::vector<std::string>& names, Duration timeout) {
   DescribeParametersService::Request request;
   request.names(names);
-  auto response = impl_->describe.call(request, timeout, impl_->counters);
+  auto response = Impl::made(impl_->describe, DescribeParametersService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->descriptors();
 }
@@ -112,7 +140,7 @@ std::optional<std::vector<std::uint8_t>> ParameterClient::getParameterTypes(cons
                                                                             Duration timeout) {
   GetParameterTypesService::Request request;
   request.names(names);
-  auto response = impl_->get_types.call(request, timeout, impl_->counters);
+  auto response = Impl::made(impl_->get_types, GetParameterTypesService::kName).call(request, timeout, impl_->counters);
   if (!response) return std::nullopt;
   return response->types();
 }

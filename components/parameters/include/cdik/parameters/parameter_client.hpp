@@ -32,8 +32,12 @@ class ParameterClient {
  public:
   using Duration = std::chrono::milliseconds;
 
-  /// Creates a requester (request writer + reply reader) per service. Throws std::runtime_error on failure.
-  ParameterClient(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn = "/cdik");
+  /// Creates a requester (request writer + reply reader) for each of `services` (parameterServiceNames(); all six
+  /// when empty): with DDS Security, an enclave may be allowed some services and not others. Throws
+  /// std::runtime_error when an endpoint cannot be created (with security: the permissions refuse it), and a call
+  /// of a service not made throws std::logic_error.
+  ParameterClient(eprosima::fastdds::dds::DomainParticipant* participant, const std::string& node_fqn = "/cdik",
+                  const std::vector<std::string>& services = {});
   ~ParameterClient();
   ParameterClient(const ParameterClient&) = delete;
   ParameterClient& operator=(const ParameterClient&) = delete;
