@@ -185,7 +185,7 @@ ensure_ca() {  # ensure_ca <keystore> <days> <force>
 
 ensure_governance() {  # ensure_governance <keystore>
   local ks="$1" dmin dmax
-  dmin="$(conf_get "$ks" domains 0-232)"; dmax="${dmin#*-}"; dmin="${dmin%-*}"
+  dmin="$(conf_get "$ks" domains 0-230)"; dmax="${dmin#*-}"; dmin="${dmin%-*}"
   # Each value into a variable first: a failure inside $(...) in an argument list would not stop the script.
   local disc rtps sens dflt
   disc="$(protection_kind "$(conf_get "$ks" discovery_protection encrypt)")"
@@ -239,7 +239,7 @@ ensure_enclave() {
   # The grant is valid exactly as long as the certificate, so re-rendering is stable across runs.
   [[ -n "$role" ]] || role="$(role_of "$name")"
   local dmin dmax
-  dmin="$(conf_get "$ks" domains 0-232)"; dmax="${dmin#*-}"; dmin="${dmin%-*}"
+  dmin="$(conf_get "$ks" domains 0-230)"; dmax="${dmin#*-}"; dmin="${dmin%-*}"
   local not_before not_after
   not_before="$(cert_date_iso "$dir/cert.pem" startdate)"
   not_after="$(cert_date_iso "$dir/cert.pem" enddate)"
@@ -259,7 +259,7 @@ cmd_create() {
       --protection|--default-protection|--discovery-protection|--rtps-protection)
         protection_kind "${2:-}" >/dev/null; local k="${1#--}"; conf+=("${k//-/_}=${2,,}"); shift 2 ;;
       --domains)
-        [[ "${2:-}" =~ ^[0-9]+-[0-9]+$ ]] || die "--domains '${2:-}' must be MIN-MAX, e.g. 0-232"
+        [[ "${2:-}" =~ ^[0-9]+-[0-9]+$ ]] || die "--domains '${2:-}' must be MIN-MAX, e.g. 0-230"
         conf+=("domains=$2"); shift 2 ;;
       --force) force=1; shift ;;
       -h|--help) usage ;;

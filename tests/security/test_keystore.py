@@ -148,6 +148,25 @@ def test_xml_validates_against_fastdds_2_9_1_xsd(keystore):
         assert proc.returncode == 0, f"{kind}: {proc.stderr}"
 
 
+def test_bench_role_measures_the_secured_floor(keystore, tmp_path):
+    """cdik-latency-bench's enclave (add-enclave /bench): the operator's grants and the ping-pong topics, which the
+    governance protects as it protects poses, so the floor pays the node path's crypto."""
+    ks = tmp_path / "ks"
+    shutil.copytree(keystore, ks, symlinks=True)
+    run("add-enclave", ks, "/bench")
+    content = signed_content(enclave_dir(ks, "/bench") / "permissions.p7s", ks / "public" / "permissions_ca.cert.pem")
+    proc = subprocess.run(["xmllint", "--noout", "--schema", str(xsd_dir() / "permissions.xsd"), "-"],
+                          input=content, capture_output=True, text=True, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    for topic in ["rt/cdik_bench/ping", "rt/cdik_bench/pong"]:
+        assert may(ks, "/bench", "publish", topic) and may(ks, "/bench", "subscribe", topic)
+        assert not may(ks, "/operator", "publish", topic)
+        assert governance_rule(ks, topic)[1].findtext("data_protection_kind") == \
+            governance_rule(ks, "rt/arm/target_pose")[1].findtext("data_protection_kind")
+    assert may(ks, "/bench", "publish", "rt/arm/target_pose")
+    assert not may(ks, "/bench", "publish", "rq/cdik/set_parametersRequest")
+
+
 def test_check_subcommand_accepts_a_good_keystore(keystore):
     proc = run("check", keystore)
     assert "OK (5 enclaves)" in proc.stdout
@@ -278,9 +297,18 @@ def test_everyone_reads_commands_status_and_is_a_ros_node(keystore):
             assert may(keystore, name, "publish", topic), f"{name} may not publish {topic}"
         assert not may(keystore, name, "publish", "rt/some/other_topic")
         assert not may(keystore, name, "subscribe", "rt/some/other_topic")
-        # Every ROS 2 domain, as each test runs on its own.
-        assert may(keystore, name, "subscribe", "rt/cdik/status", domain=232)
-        assert not may(keystore, name, "subscribe", "rt/cdik/status", domain=233)
+        # Every domain Cyclone DDS accepts (0..230), as each test runs on its own.
+        assert may(keystore, name, "subscribe", "rt/cdik/status", domain=230)
+        assert not may(keystore, name, "subscribe", "rt/cdik/status", domain=231)
+        if name == "/cdik":
+            continue
+        # What rcl needs of every node (its /rosout writer, its own parameter services), and never cdik's services'
+        # other side: a real rclpy node in these enclaves is created (tests/ros2/test_secured_rclpy.py).
+        assert may(keystore, name, "publish", "rt/rosout"), name
+        assert may(keystore, name, "subscribe", "rq/pose_publisher/get_parametersRequest"), name
+        assert may(keystore, name, "publish", "rr/pose_publisher/get_parametersReply"), name
+        assert not may(keystore, name, "publish", "rr/cdik/get_parametersReply"), name
+        assert not may(keystore, name, "subscribe", "rq/cdik/set_parametersRequest"), name
 
 
 def governance_rule(ks, topic):
