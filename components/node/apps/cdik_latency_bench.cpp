@@ -320,6 +320,11 @@ int main(int argc, char** argv) {
   app.add_option("--node-timing-csv", node_timing_csv, "the node's per-cycle timing log (logging.timing_csv)");
   std::string node_yaml;
   app.add_option("--node-yaml", node_yaml, "more node config YAML (top-level sections, e.g. 'status: {rate: 5}')");
+  std::string node_enclave = "/cdik";
+  app.add_option("--node-enclave", node_enclave,
+                 "with --keystore (DDS Security on): the node's enclave; the bench and its echo use --enclave, whose "
+                 "permissions must allow the ping-pong topics and target poses (cdik-keystore.sh's bench role)")
+      ->capture_default_str();
   app.add_flag("--check", check, "exit 1 when the acceptance bound (floor + 150 us at p50 and p99) is not met");
   CLI11_PARSE(app, argc, argv);
 
@@ -343,6 +348,10 @@ int main(int argc, char** argv) {
            << "command: {stamp: target}\n"
            << "logging: {level: warn, timing_csv: '" << node_timing_csv << "'}\n"
            << node_yaml << "\n";
+      if (!dds.security.keystore.empty()) {
+        yaml << "security: {enabled: true, keystore: '" << dds.security.keystore << "', enclave: " << node_enclave
+             << ", strategy: " << (dds.security.enforce ? "enforce" : "permissive") << "}\n";
+      }
       const std::string text = yaml.str();
       if (write(config_fd, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
         throw std::runtime_error("cannot write the temporary config file");
@@ -354,8 +363,22 @@ int main(int argc, char** argv) {
     if (self_length <= 0) throw std::runtime_error("cannot find this executable");
     ChildGuard echo_child;
     ChildGuard node_child;
-    echo_child.pid = spawn({self, "--role", "echo", "--domain", std::to_string(dds.domain_id), "--participant-profile",
-                            dds.participant_profile, "--qos-file", qos_file});
+    std::vector<std::string> echo_arguments{self,
+                                            "--role",
+                                            "echo",
+                                            "--domain",
+                                            std::to_string(dds.domain_id),
+                                            "--participant-profile",
+                                            dds.participant_profile,
+                                            "--qos-file",
+                                            qos_file};
+    if (!dds.security.keystore.empty()) {
+      // The floor pays what the node's path pays: the same authentication, access control and encryption.
+      echo_arguments.insert(echo_arguments.end(),
+                            {"--keystore", dds.security.keystore, "--enclave", dds.security.enclave,
+                             "--security-strategy", dds.security.enforce ? "Enforce" : "Permissive"});
+    }
+    echo_child.pid = spawn(echo_arguments);
     node_child.pid = spawn({node_exe, "--config", config_path});
     const pid_t node_pid = node_child.pid;
 
@@ -445,9 +468,13 @@ int main(int argc, char** argv) {
       const bool p99_ok = node_figures.p99 <= floor_figures.p99 + 150.0;
       std::printf(
           "cdik-latency-bench: %ld samples per stream at %.0f Hz, path %s, participant profile %s (%s)%s, node "
-          "loop.busy_wait %.0f us, loop.cpu %d\n",
+          "loop.busy_wait %.0f us, loop.cpu %d, %s\n",
           ticks, rate, path_kind.c_str(), dds.participant_profile.c_str(), qos_file.c_str(),
-          node_realtime ? ", node loop SCHED_FIFO" : "", node_busy_wait * 1e6, node_loop_cpu);
+          node_realtime ? ", node loop SCHED_FIFO" : "", node_busy_wait * 1e6, node_loop_cpu,
+          dds.security.keystore.empty() ? "plaintext"
+                                        : ("DDS Security (bench " + dds.security.enclave + ", node " + node_enclave +
+                                           ", keystore " + dds.security.keystore + ")")
+                                              .c_str());
       std::printf("  floor  ping-pong round trip      p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%zu, %zu lost)\n",
                   floor_figures.p50, floor_figures.p99, floor_figures.max, floor_figures.count, floor.lost());
       std::printf("  node   pose -> joint command     p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%zu, %zu lost)\n",
@@ -462,6 +489,7 @@ int main(int argc, char** argv) {
         apps::JsonObject json;
         json.text("participant_profile", dds.participant_profile);
         json.text("path", path_kind);
+        json.boolean("secured", !dds.security.keystore.empty());
         json.boolean("node_realtime", node_realtime);
         json.number("node_busy_wait_s", node_busy_wait);
         json.integer("node_loop_cpu", node_loop_cpu);
