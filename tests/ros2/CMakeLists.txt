@@ -66,6 +66,14 @@ list(APPEND cdik_ros2_cases
   "jazzy_cyclonedds_on_another_host|${cli}::test_jazzy_cyclonedds_on_another_host||node")
 list(APPEND cdik_cli_timeouts "jazzy_fastrtps_beside_the_node|40" "jazzy_fastrtps_crash_demo|40"  # 8-11 s
   "jazzy_cyclonedds_on_another_host|60")
+# The secured node against rclpy nodes and the ros2 CLI in the keystore's enclaves (test_secured_rclpy.py, issue 14).
+set(secured "${CMAKE_CURRENT_SOURCE_DIR}/test_secured_rclpy.py")
+# Humble on rmw_fastrtps_cpp only: the docstring says why not Cyclone (an upstream handshake bug) or Jazzy's Fast DDS.
+foreach(case IN ITEMS humble-fastrtps)
+  list(APPEND cdik_ros2_cases
+    "secured.${case}|${secured}::test_secured_ros2_nodes_drive_read_and_configure_the_node[${case}]||node")
+  list(APPEND cdik_cli_timeouts "secured.${case}|180")
+endforeach()
 foreach(entry IN LISTS cdik_ros2_cases)
   string(REPLACE "|" ";" fields "${entry}")
   list(GET fields 0 name)

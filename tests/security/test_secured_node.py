@@ -5,12 +5,17 @@ project's own Fast DDS tools as the other participants (cdik-operator, cdik-list
   listener gets no command) and moves nothing (an unsecured operator streaming poses leaves the commands still);
 - the loopback traffic of a secured run never carries the bytes of a pose the operator sent, and a plaintext run
   does (a raw AF_PACKET socket on lo, root only);
+- an enclave with a valid certificate but no permission to publish target poses (the observer) cannot create the
+  writer; a peer that does not hold itself to its permissions (its governance leaves pose writes unchecked) is
+  refused by the node, which logs the refused match, and the commands do not follow it;
+- the observer reads cdik's parameters but its set_parameters is refused; the supervisor's is accepted;
 - an expired certificate, one of another CA, a missing enclave: the node exits 2 naming the file and the reason,
   before any DDS participant exists.
-Domains 218..219 (the interop suite's range).
+Domains 218..219 (the interop suite's range) and 160..161.
 """
 import json
 import os
+import shutil
 import socket
 import struct
 import subprocess
@@ -28,6 +33,9 @@ SOURCE_DIR = Path(os.environ.get("CDIK_SOURCE_DIR", Path(__file__).resolve().par
 KEYSTORE_SH = SOURCE_DIR / "deploy" / "security" / "cdik-keystore.sh"
 DOMAIN = 218
 CAPTURE_DOMAIN = 219
+PERMISSION_DOMAIN = 160
+PARAMETER_DOMAIN = 161
+PARAM = os.environ.get("CDIK_PARAM_EXE", "")
 
 
 @pytest.fixture(scope="module")
@@ -41,6 +49,29 @@ def keystore(tmp_path_factory):
     for args in (["/expired", "--backdate", "10", "--days", "5"], ["/rogue", "--signed-by", other]):
         subprocess.run(["bash", KEYSTORE_SH, "add-enclave", keys, *map(str, args)], check=True, capture_output=True)
     return keys
+
+
+def unchecked_pose_writes_enclave(keys, base="/observer", name="/observer_unchecked"):
+    """An enclave with `base`'s certificate and permissions and a governance, signed by the keystore's CA, that does
+    not control who writes target poses: its own Fast DDS then creates the pose writer its permissions deny, as a
+    peer would that does not enforce its side (a modified or foreign stack). Only the node's own check remains."""
+    source, enclave = keys / "enclaves" / base.strip("/"), keys / "enclaves" / name.strip("/")
+    enclave.mkdir(exist_ok=True)
+    for name_ in ("cert.pem", "key.pem", "identity_ca.cert.pem", "permissions_ca.cert.pem", "permissions.p7s"):
+        shutil.copyfile(source / name_, enclave / name_)
+    governance = (keys / "enclaves" / "governance.xml").read_text()
+    rule_start = governance.index("<topic_expression>rt/*/target_pose</topic_expression>")
+    rule_end = governance.index("</topic_rule>", rule_start)
+    rule = governance[rule_start:rule_end].replace(
+        "<enable_write_access_control>true</enable_write_access_control>",
+        "<enable_write_access_control>false</enable_write_access_control>")
+    assert "<enable_write_access_control>false" in rule
+    lax = enclave / "governance.xml"
+    lax.write_text(governance[:rule_start] + rule + governance[rule_end:])
+    subprocess.run(["openssl", "smime", "-sign", "-text", "-in", lax, "-out", enclave / "governance.p7s",
+                    "-signer", keys / "public" / "permissions_ca.cert.pem",
+                    "-inkey", keys / "private" / "permissions_ca.key.pem"], check=True, capture_output=True)
+    return name
 
 
 def node_config(directory, domain, keys, enclave="/cdik"):
@@ -91,6 +122,68 @@ def test_only_authenticated_participants_see_or_move_the_node(tmp_path, keystore
         assert followed["max_velocity"] > 1e-3 and "TRACKING" in followed["states"], followed
         print(f"secured: observer got {still['commands']} still commands with the intruder streaming, "
               f"{followed['commands']} moving ones with the operator enclave; the outsider got none")
+    finally:
+        procs.stop_all()
+
+
+def test_an_enclave_without_the_pose_permission_is_refused(tmp_path, keystore):
+    procs = Processes(tmp_path)
+    unchecked = unchecked_pose_writes_enclave(keystore)
+    try:
+        node = procs.start("node", [scenario.NODE, "--config", node_config(tmp_path, PERMISSION_DOMAIN, keystore)],
+                           Host())
+        scenario.wait_for(lambda: "running; SIGINT or SIGTERM stops" in node.output(), 60, "the secured node", [node])
+        # The observer's own Fast DDS refuses it the pose writer: the operator tool stops and says so.
+        observer_operator = procs.start("observer_operator", [
+            scenario.OPERATOR, "--domain", PERMISSION_DOMAIN, "--duration", "2",
+            *tool_security(keystore, "/observer")], Host())
+        assert observer_operator.wait(60) != 0, observer_operator.output()
+        assert "rt/arm/target_pose" in observer_operator.output(), observer_operator.output()
+        # A peer that creates the writer anyway: the node refuses the match, logs it, and the arm stays still.
+        intruder = procs.start("unchecked_operator", [
+            scenario.OPERATOR, "--domain", PERMISSION_DOMAIN, "--duration", "5",
+            *tool_security(keystore, unchecked)], Host())
+        listener, summary = listen(procs, "listener", PERMISSION_DOMAIN, keystore, "/observer", 2.5, 20)
+        assert listener.wait(60) == 0, listener.output()
+        intruder.wait(60)
+        still = read(summary)
+        assert still.get("commands", 0) > 100, f"the observer got no commands: {still}"
+        assert still["max_velocity"] == 0.0, f"a peer without the pose permission moved the arm: {still}"
+        refused = [line for line in node.output().splitlines()
+                   if "DDS security refused" in line and "rt/arm/target_pose" in line]
+        assert refused, f"the node did not log the refused pose writer:\n{node.output()}"
+        print(f"observer's operator: {observer_operator.output().strip().splitlines()[-1]}\n"
+              f"node log: {refused[0]}\nlistener: {still['commands']} commands, max |qd| {still['max_velocity']}")
+    finally:
+        procs.stop_all()
+
+
+def param(keys, enclave, *arguments):
+    result = subprocess.run([PARAM, "--domain", str(PARAMETER_DOMAIN), "--timeout", "20",
+                             *(tool_security(keys, enclave) if keys else []), *arguments],
+                            capture_output=True, text=True, timeout=90)
+    return result.returncode, result.stdout + result.stderr
+
+
+@pytest.mark.skipif(not PARAM, reason="CDIK_PARAM_EXE not given (run through ctest)")
+def test_only_the_supervisor_sets_parameters(tmp_path, keystore):
+    procs = Processes(tmp_path)
+    try:
+        node = procs.start("node", [scenario.NODE, "--config", node_config(tmp_path, PARAMETER_DOMAIN, keystore)],
+                           Host())
+        scenario.wait_for(lambda: "running; SIGINT or SIGTERM stops" in node.output(), 60, "the secured node", [node])
+        code, before = param(keystore, "/observer", "get", "clearance")
+        assert code == 0, before
+        code, refused = param(keystore, "/observer", "set", "clearance", "0.021")
+        assert code == 4 and "set_parameters" in refused and "/observer" in refused, refused
+        code, accepted = param(keystore, "/supervisor", "set", "clearance", "0.021")
+        assert code == 0, accepted
+        code, after = param(keystore, "/observer", "get", "clearance")
+        assert code == 0 and "0.021" in after, after
+        code, outsider = param(None, None, "get", "clearance")
+        assert code == 2, f"a participant without a certificate read the parameters: {outsider}"
+        print(f"observer get: {before.strip()}; observer set refused: {refused.strip().splitlines()[-1]}; "
+              f"supervisor set: {accepted.strip()}; then {after.strip()}; no certificate: exit {code}")
     finally:
         procs.stop_all()
 
