@@ -16,7 +16,7 @@ node:
 dds:
   domain_id: 0                       # 0..232 (ROS_DOMAIN_ID of the ROS 2 nodes to talk to)
   # qos_file: ../qos/cdik_qos.xml    # Fast DDS XML profiles; default: $CDIK_QOS_FILE, then the project's
-                                     # qos/cdik_qos.xml (source tree, then install share/cdik/qos)
+                                     # qos/cdik_qos.xml (an install's share/cdik/qos beside bin/, then the source tree)
   participant_profile: cdik_participant   # transports: cdik_participant (UDPv4, 4 MiB buffers: safe beside any
                                           # peer), cdik_participant_shm_udp / cdik_participant_shm (shared memory:
                                           # only where every Fast DDS process on the host is 2.9.x; qos/README.md)

@@ -7,7 +7,10 @@ add_library(cdik::core ALIAS cdik_core)
 set_target_properties(cdik_core PROPERTIES EXPORT_NAME core OUTPUT_NAME cdik_core)
 cdik_strict_warnings(cdik_core)
 # Where package://cdik_description (the embedded robots) is found without any environment set up.
-target_compile_definitions(cdik_core PRIVATE
+# Installed, the share folder is found relative to libcdik_core.so itself first: a package installed under another
+# prefix than CMAKE_INSTALL_PREFIX (cpack's /usr, or a `dpkg-deb -x` root) finds its own description.
+file(RELATIVE_PATH cdik_lib_to_share "/${CMAKE_INSTALL_LIBDIR}" "/${CMAKE_INSTALL_DATADIR}")
+target_compile_definitions(cdik_core PRIVATE CDIK_LIB_TO_SHARE_DIR="${cdik_lib_to_share}"
   CDIK_BUILD_SHARE_DIR="${PROJECT_BINARY_DIR}/share" CDIK_INSTALL_SHARE_DIR="${CMAKE_INSTALL_FULL_DATADIR}")
 target_include_directories(cdik_core PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"

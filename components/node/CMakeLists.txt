@@ -26,7 +26,9 @@ target_link_libraries(cdik_node_lib
   PUBLIC cdik_core cdik_msgs cdik_ros_dds fastrtps fastcdr spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp)
 # Where the QoS profiles are found when the config does not name a file (see dds_support.hpp).
-target_compile_definitions(cdik_node_lib PRIVATE
+# First relative to the executable (an install under any prefix), then the source tree, then the configured prefix.
+file(RELATIVE_PATH cdik_bin_to_qos_file "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/cdik/qos/cdik_qos.xml")
+target_compile_definitions(cdik_node_lib PRIVATE CDIK_BIN_TO_QOS_FILE="${cdik_bin_to_qos_file}"
   CDIK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/qos/cdik_qos.xml"
   CDIK_INSTALL_QOS_FILE="${CMAKE_INSTALL_FULL_DATADIR}/cdik/qos/cdik_qos.xml")
 

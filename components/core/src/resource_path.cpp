@@ -1,5 +1,7 @@
 #include "cdik/core/resource_path.hpp"
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -21,11 +23,29 @@ std::vector<std::string> splitPath(const char* value) {
   return parts;
 }
 
+/// The installed share folder beside this library (<prefix>/<libdir>/../share), whatever the prefix it was installed
+/// to; empty when there is none (the build tree).
+std::string shareDirBesideLibrary() {
+#ifdef CDIK_LIB_TO_SHARE_DIR
+  Dl_info info{};
+  // Any function of this library tells dladdr which file it was loaded from.
+  if (dladdr(reinterpret_cast<void*>(&splitPath), &info) == 0 || info.dli_fname == nullptr) return "";
+  std::error_code error;
+  const fs::path library = fs::canonical(info.dli_fname, error);
+  if (error) return "";
+  const fs::path share = (library.parent_path() / CDIK_LIB_TO_SHARE_DIR).lexically_normal();
+  if (fs::is_directory(share / "cdik_description", error)) return share.string();
+#endif
+  return "";
+}
+
 }  // namespace
 
 std::vector<std::string> packageSearchPath() {
   std::vector<std::string> folders = splitPath(std::getenv("CDIK_PACKAGE_PATH"));
   for (const std::string& prefix : splitPath(std::getenv("AMENT_PREFIX_PATH"))) folders.push_back(prefix + "/share");
+  // An install first: an installed library must not pick up a build tree that happens to exist on the machine.
+  if (const std::string installed = shareDirBesideLibrary(); !installed.empty()) folders.push_back(installed);
 #ifdef CDIK_BUILD_SHARE_DIR
   folders.push_back(CDIK_BUILD_SHARE_DIR);
 #endif

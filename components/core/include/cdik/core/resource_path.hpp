@@ -8,7 +8,8 @@ namespace cdik::core {
 
 /// Folders searched for `package://<pkg>/...`, in order: every entry of CDIK_PACKAGE_PATH (colon-separated;
 /// a folder that contains <pkg>/ or is itself <pkg>), then <each AMENT_PREFIX_PATH entry>/share, then cdik's
-/// own share folders (build tree and install prefix, which hold the embedded cdik_description).
+/// own share folders, which hold the embedded cdik_description: the one beside the installed libcdik_core.so
+/// (any prefix), the build tree's, the configured install prefix's.
 std::vector<std::string> packageSearchPath();
 
 /// Turns `package://pkg/rel`, `file:///abs`, an absolute path or a path relative to `base_dir` into an

@@ -31,8 +31,9 @@ using ros_dds::toDuration;
 using ros_dds::toSeconds;
 using ros_dds::writerQos;
 
-/// The QoS file to use: `configured` if not empty, else $CDIK_QOS_FILE, else the source tree's
-/// qos/cdik_qos.xml, else the installed share/cdik/qos/cdik_qos.xml. Throws when none is readable.
+/// The QoS file to use: `configured` if not empty, else $CDIK_QOS_FILE, else share/cdik/qos/cdik_qos.xml beside
+/// the running executable's bin/ (an install, any prefix), else the source tree's qos/cdik_qos.xml, else the
+/// configured install prefix's. Throws when none is readable.
 std::string resolveQosFile(const std::string& configured);
 
 /// The deadline of every periodic stream: loop period + jitter allowance (qos/README.md), in s.
