@@ -41,6 +41,11 @@ StatusPublisher::StatusPublisher(eprosima::fastdds::dds::DataWriter* writer, con
     timing_csv_.open(timing_csv_path_);
     if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
     timing_csv_ << "cycle,wake_s,lateness_us,step_us,publish_us,cycle_us,cpu_us,trigger,state,step_status,stamp_s\n";
+    // Reopened in append mode (O_APPEND): after logrotate's copytruncate the lines go to the file's new end, not
+    // to the old offset behind a hole of zeros (deploy/logrotate/cdik).
+    timing_csv_.close();
+    timing_csv_.open(timing_csv_path_, std::ios::app);
+    if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
   }
   status_.chains().resize(model_.chains.size());
   for (std::size_t c = 0; c < model_.chains.size(); ++c) status_.chains()[c].chain(model_.chains[c].name);
