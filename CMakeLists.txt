@@ -25,6 +25,8 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(CdikWarnings)
 include(CdikIdl)
 include(CdikTesting)
+# The Debian package (cpack -G DEB) and its install RPATH: before any target exists.
+include(packaging)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
