@@ -35,6 +35,7 @@ debian_packages=(
   libqhull-dev
   libspdlog-dev
   libssl-dev
+  libsystemd-dev
   libtinyxml2-dev
   liburdfdom-dev
   libxml2-utils

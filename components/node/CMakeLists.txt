@@ -49,10 +49,19 @@ cdik_strict_warnings(cdik_node_visual)
 target_link_libraries(cdik_node_visual PUBLIC cdik_node_lib cdik_node_obstacles cdik_visual cdik_ros_dds_humble_types
   PRIVATE spdlog::spdlog)
 
+# systemd's notify protocol (READY, WATCHDOG, STOPPING) for the service unit deploy/systemd/cdik.service: only the
+# node links libsystemd.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+add_library(cdik_node_service_notify STATIC src/service_notify.cpp)
+cdik_strict_warnings(cdik_node_service_notify)
+target_include_directories(cdik_node_service_notify PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(cdik_node_service_notify PRIVATE PkgConfig::SYSTEMD spdlog::spdlog)
+
 add_executable(cdik_node apps/cdik_node.cpp)
 cdik_strict_warnings(cdik_node)
 target_link_libraries(cdik_node PRIVATE cdik_node_lib cdik_node_obstacles cdik_node_parameters cdik_node_visual
-  CLI11::CLI11)
+  cdik_node_service_notify CLI11::CLI11)
 
 # The operator, the listener and the benchmark share the argument and DDS plumbing of apps/app_support.
 add_library(cdik_node_app_support STATIC apps/app_support.cpp)

@@ -18,6 +18,7 @@
 #include "cdik/node/node_config.hpp"
 #include "cdik/node/node_parameters.hpp"
 #include "cdik/node/octomap_pipeline.hpp"
+#include "cdik/node/service_notify.hpp"
 #include "cdik/node/visual_publisher.hpp"
 
 namespace {
@@ -81,6 +82,9 @@ int main(int argc, char** argv) {
     // OctoMaps (the scene's static ones and /octomap_binary, /octomap_full) through components/obstacles.
     options.obstacle_pipeline = cdik::node::octomapPipelineFactory();
     options.visual_output = cdik::node::visualOutputFactory();
+    // Under systemd (deploy/systemd/cdik.service): READY once the loop runs, the watchdog fed by the loop's cycles.
+    cdik::node::ServiceNotifier service;
+    if (!check_only) options.loop_alive = [&service] { service.loopAlive(); };
     cdik::node::CdikNode node(std::move(options));
     if (check_only) {
       spdlog::info("configuration ok");
@@ -91,6 +95,7 @@ int main(int argc, char** argv) {
       cdik::node::NodeParameters parameters(node, parameter_options);
       parameters.start();
       if (node.start(g_stop_requested)) {
+        service.ready();
         spdlog::info("running; SIGINT or SIGTERM stops");
         while (!g_stop_requested.load()) {
           if (sem_wait(&g_stop_semaphore) != 0 && errno != EINTR) break;
@@ -99,6 +104,7 @@ int main(int argc, char** argv) {
       } else {
         spdlog::info("stop requested during start-up");
       }
+      service.stopping();
     }
     node.stop();
   } catch (const cdik::node::NodeConfigError& error) {

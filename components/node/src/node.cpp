@@ -134,6 +134,7 @@ struct CdikNode::Impl {
   bool stopped = false;
 
   VisualOutputFactory visual_factory;
+  std::function<void()> loop_alive;
 
   void checkAgainstScene();
   void createEntities();
@@ -287,6 +288,7 @@ void CdikNode::Impl::createEntities() {
   if (command_relay) counters.command_write_timing = [this] { return command_relay->writeTiming(); };
   status = std::make_unique<StatusPublisher>(status_writer, model, scene.scene_frame, config.status.rate, rejections,
                                              counters, config.logging.timing_csv);
+  if (loop_alive) status->setLoopAliveCallback(loop_alive);
   map_intake = std::make_unique<MapIntake>(std::move(map_readers), *obstacles, rejections);
   if (config.visual.enabled) {
     if (!visual_factory) {
@@ -333,6 +335,7 @@ CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
   const ObstaclePipelineContext context{&n.scene, &n.model, &n.rejections};
   n.obstacles = options.obstacle_pipeline ? options.obstacle_pipeline(context) : makeUnbuiltObstaclePipeline(context);
   n.visual_factory = std::move(options.visual_output);
+  n.loop_alive = std::move(options.loop_alive);
   if (!n.obstacles) throw std::runtime_error("the obstacle pipeline factory returned nothing");
   try {
     const ScopedDdsThreadPolicy dds_threads(n.config.loop);  // Fast DDS's threads inherit it (loop.dds_priority)

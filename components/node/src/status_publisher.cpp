@@ -76,6 +76,19 @@ void StatusPublisher::attachLoop(ControlLoop* loop) {
   loop_.store(loop, std::memory_order_release);
 }
 
+void StatusPublisher::setLoopAliveCallback(std::function<void()> callback) {
+  loop_alive_ = std::move(callback);
+}
+
+void StatusPublisher::reportLoopProgress() {
+  if (!loop_alive_ || loop_.load(std::memory_order_acquire) == nullptr) return;
+  // publishOnce() took the cycle count from the loop's newest snapshot: unchanged when the loop made no cycle.
+  const std::uint64_t cycles = status_.cycle_count();
+  if (cycles == cycles_at_last_alive_) return;
+  cycles_at_last_alive_ = cycles;
+  loop_alive_();
+}
+
 void StatusPublisher::run() {
   const auto period = std::chrono::nanoseconds(secondsToNs(1.0 / rate_hz_));
   auto next = std::chrono::steady_clock::now();
@@ -83,6 +96,7 @@ void StatusPublisher::run() {
   while (!stop_requested_) {
     lock.unlock();
     publishOnce();
+    reportLoopProgress();
     drainEvents();
     reportWriteTiming();
     drainTiming();

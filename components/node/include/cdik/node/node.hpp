@@ -20,6 +20,7 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -37,6 +38,9 @@ struct NodeOptions {
   NodeConfig config;
   ObstaclePipelineFactory obstacle_pipeline;  ///< empty: UnbuiltObstaclePipeline (maps refused with a reason)
   VisualOutputFactory visual_output;          ///< empty: visual.enabled is refused (this build has no visual topics)
+  /// Called from the status thread at status.rate while the loop is making cycles (the service watchdog); empty:
+  /// nothing.
+  std::function<void()> loop_alive;
 };
 
 /// The node's DDS endpoints, for ros_discovery_info (a Gid is the 12-byte prefix + 4-byte entity id).

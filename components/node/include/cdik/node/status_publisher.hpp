@@ -43,6 +43,9 @@ class StatusPublisher {
   void setStartupPhase(const std::string& phase);
   /// The loop whose snapshots to publish from now on (set once, before its thread starts).
   void attachLoop(ControlLoop* loop);
+  /// Called from the status thread after each status whose cycle count grew since the last call: the loop's
+  /// health as the service watchdog sees it (service_notify.hpp). Set before start().
+  void setLoopAliveCallback(std::function<void()> callback);
   /// Stops the thread, then publishes the loop's last (STOPPED) snapshot and waits up to `ack_timeout_s`
   /// for reliable readers to acknowledge it.
   void stopAndPublishFinal(double ack_timeout_s);
@@ -57,6 +60,7 @@ class StatusPublisher {
   /// `last_account`: now, whatever the last log's time (the stop's last account).
   void reportWriteTiming(bool last_account = false);
   void drainTiming();
+  void reportLoopProgress();
   std::string pairText(int pair, int body_a) const;
   /// Logs a chain's tracking condition when it changed (blocked, out of reach, following again).
   void logCondition(std::size_t chain, const cdik_msgs::msg::dds_::ChainStatus_& status);
@@ -69,6 +73,8 @@ class StatusPublisher {
   StatusCounters counters_;
   std::string timing_csv_path_;
   std::ofstream timing_csv_;
+  std::function<void()> loop_alive_;
+  std::uint64_t cycles_at_last_alive_ = 0;
 
   std::atomic<ControlLoop*> loop_{nullptr};
   std::mutex phase_mutex_;
