@@ -45,6 +45,7 @@ debian_packages=(
   openssl
   pkg-config
   python3-venv
+  systemd
 )
 
 # Test equipment, not the product: the real ROS 2 builds in ../shared/ros2-*/ (tests/ros2) run on Debian's

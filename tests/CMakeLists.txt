@@ -16,3 +16,8 @@ add_subdirectory(ros2)
 
 # The DDS Security keystore tool deploy/security/cdik-keystore.sh (issue 14).
 add_subdirectory(security)
+
+# Deployment (issue 15, point 5): the Debian package, the systemd units, the node's notify protocol.
+if(CDIK_BUILD_NODE)
+  add_subdirectory(deploy)
+endif()
