@@ -79,7 +79,7 @@ target_link_libraries(cdik-listener PRIVATE cdik_node_app_support cdik_reference
 add_executable(cdik-latency-bench apps/cdik_latency_bench.cpp)
 cdik_strict_warnings(cdik-latency-bench)
 target_link_libraries(cdik-latency-bench PRIVATE cdik_node_app_support cdik_tools CLI11::CLI11)
-# The benchmark starts the node from the same build (or install) folder.
+# The benchmark starts the cdik_node beside it (build or install folder), else this one.
 target_compile_definitions(cdik-latency-bench PRIVATE CDIK_NODE_EXE="$<TARGET_FILE:cdik_node>")
 add_dependencies(cdik-latency-bench cdik_node)
 

@@ -23,6 +23,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -283,6 +284,18 @@ std::vector<tools::PoseSample> makePath(const std::string& kind, double rate) {
   return free_path;
 }
 
+/// The cdik_node beside this executable (the build folder's or an install's, any prefix), else the one it was built
+/// with.
+std::string defaultNodeExecutable() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path beside = self.parent_path() / "cdik_node";
+    if (access(beside.c_str(), X_OK) == 0) return beside.string();
+  }
+  return CDIK_NODE_EXE;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -291,7 +304,7 @@ int main(int argc, char** argv) {
   dds.domain_id = 90;
   apps::addDdsOptions(app, dds);
   std::string role = "bench";
-  std::string node_exe = CDIK_NODE_EXE;
+  std::string node_exe = defaultNodeExecutable();
   double seconds = 20.0;
   double rate = 125.0;
   std::string json_path;
