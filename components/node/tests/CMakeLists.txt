@@ -4,7 +4,7 @@
 
 cdik_add_gtest(cdik_node_tests
   SOURCES test_node_config.cpp test_pose_validation.cpp test_realtime_primitives.cpp test_config_and_names.cpp
-          test_qos_profiles.cpp test_control_loop.cpp test_dds_endpoints.cpp
+          test_qos_profiles.cpp test_control_loop.cpp test_dds_endpoints.cpp test_status_loop_alive.cpp
   LIBS cdik_node_lib cdik_tools
   LABELS node)
 
