@@ -12,5 +12,6 @@ add_test(NAME deploy.debian_package
 set_tests_properties(deploy.debian_package PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "package;deploy")
 
 add_test(NAME deploy.service_notify
-  COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/test_service_notify.py" "$<TARGET_FILE:cdik_node>")
+  COMMAND bash -c "command -v python3 >/dev/null || { echo 'SKIP: python3 missing'; exit 77; }; exec python3 \"$0\" \"$1\""
+          "${CMAKE_CURRENT_SOURCE_DIR}/test_service_notify.py" "$<TARGET_FILE:cdik_node>")
 set_tests_properties(deploy.service_notify PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS "integration;deploy")
