@@ -35,6 +35,7 @@ debian_packages=(
   libqhull-dev
   libspdlog-dev
   libssl-dev
+  libsystemd-dev
   libtinyxml2-dev
   liburdfdom-dev
   libxml2-utils
@@ -44,6 +45,7 @@ debian_packages=(
   openssl
   pkg-config
   python3-venv
+  systemd
 )
 
 # Test equipment, not the product: the real ROS 2 builds in ../shared/ros2-*/ (tests/ros2) run on Debian's

@@ -26,7 +26,9 @@ target_link_libraries(cdik_node_lib
   PUBLIC cdik_core cdik_msgs cdik_ros_dds fastrtps fastcdr spdlog::spdlog Threads::Threads
   PRIVATE yaml-cpp)
 # Where the QoS profiles are found when the config does not name a file (see dds_support.hpp).
-target_compile_definitions(cdik_node_lib PRIVATE
+# First relative to the executable (an install under any prefix), then the source tree, then the configured prefix.
+file(RELATIVE_PATH cdik_bin_to_qos_file "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/cdik/qos/cdik_qos.xml")
+target_compile_definitions(cdik_node_lib PRIVATE CDIK_BIN_TO_QOS_FILE="${cdik_bin_to_qos_file}"
   CDIK_SOURCE_QOS_FILE="${PROJECT_SOURCE_DIR}/qos/cdik_qos.xml"
   CDIK_INSTALL_QOS_FILE="${CMAKE_INSTALL_FULL_DATADIR}/cdik/qos/cdik_qos.xml")
 
@@ -47,10 +49,19 @@ cdik_strict_warnings(cdik_node_visual)
 target_link_libraries(cdik_node_visual PUBLIC cdik_node_lib cdik_node_obstacles cdik_visual cdik_ros_dds_humble_types
   PRIVATE spdlog::spdlog)
 
+# systemd's notify protocol (READY, WATCHDOG, STOPPING) for the service unit deploy/systemd/cdik.service: only the
+# node links libsystemd.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+add_library(cdik_node_service_notify STATIC src/service_notify.cpp)
+cdik_strict_warnings(cdik_node_service_notify)
+target_include_directories(cdik_node_service_notify PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(cdik_node_service_notify PRIVATE PkgConfig::SYSTEMD spdlog::spdlog)
+
 add_executable(cdik_node apps/cdik_node.cpp)
 cdik_strict_warnings(cdik_node)
 target_link_libraries(cdik_node PRIVATE cdik_node_lib cdik_node_obstacles cdik_node_parameters cdik_node_visual
-  CLI11::CLI11)
+  cdik_node_service_notify CLI11::CLI11)
 
 # The operator, the listener and the benchmark share the argument and DDS plumbing of apps/app_support.
 add_library(cdik_node_app_support STATIC apps/app_support.cpp)
@@ -68,7 +79,7 @@ target_link_libraries(cdik-listener PRIVATE cdik_node_app_support cdik_reference
 add_executable(cdik-latency-bench apps/cdik_latency_bench.cpp)
 cdik_strict_warnings(cdik-latency-bench)
 target_link_libraries(cdik-latency-bench PRIVATE cdik_node_app_support cdik_tools CLI11::CLI11)
-# The benchmark starts the node from the same build (or install) folder.
+# The benchmark starts the cdik_node beside it (build or install folder), else this one.
 target_compile_definitions(cdik-latency-bench PRIVATE CDIK_NODE_EXE="$<TARGET_FILE:cdik_node>")
 add_dependencies(cdik-latency-bench cdik_node)
 

@@ -41,6 +41,11 @@ StatusPublisher::StatusPublisher(eprosima::fastdds::dds::DataWriter* writer, con
     timing_csv_.open(timing_csv_path_);
     if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
     timing_csv_ << "cycle,wake_s,lateness_us,step_us,publish_us,cycle_us,cpu_us,trigger,state,step_status,stamp_s\n";
+    // Reopened in append mode (O_APPEND): after logrotate's copytruncate the lines go to the file's new end, not
+    // to the old offset behind a hole of zeros (deploy/logrotate/cdik).
+    timing_csv_.close();
+    timing_csv_.open(timing_csv_path_, std::ios::app);
+    if (!timing_csv_) throw std::runtime_error("logging.timing_csv: cannot write '" + timing_csv_path_ + "'");
   }
   status_.chains().resize(model_.chains.size());
   for (std::size_t c = 0; c < model_.chains.size(); ++c) status_.chains()[c].chain(model_.chains[c].name);
@@ -71,6 +76,19 @@ void StatusPublisher::attachLoop(ControlLoop* loop) {
   loop_.store(loop, std::memory_order_release);
 }
 
+void StatusPublisher::setLoopAliveCallback(std::function<void()> callback) {
+  loop_alive_ = std::move(callback);
+}
+
+void StatusPublisher::reportLoopProgress() {
+  if (!loop_alive_ || loop_.load(std::memory_order_acquire) == nullptr) return;
+  // publishOnce() took the cycle count from the loop's newest snapshot: unchanged when the loop made no cycle.
+  const std::uint64_t cycles = status_.cycle_count();
+  if (cycles == cycles_at_last_alive_) return;
+  cycles_at_last_alive_ = cycles;
+  loop_alive_();
+}
+
 void StatusPublisher::run() {
   const auto period = std::chrono::nanoseconds(secondsToNs(1.0 / rate_hz_));
   auto next = std::chrono::steady_clock::now();
@@ -78,6 +96,7 @@ void StatusPublisher::run() {
   while (!stop_requested_) {
     lock.unlock();
     publishOnce();
+    reportLoopProgress();
     drainEvents();
     reportWriteTiming();
     drainTiming();
