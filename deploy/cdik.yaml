@@ -103,6 +103,7 @@ obstacles:
   enabled: true            # subscribe the OctoMap topics
   on_stale: keep           # keep: keep avoiding the last map; hold: hold until a fresh map
                            # (stale: older than the controller parameter obstacle_timeout)
+  max_map_bytes: 67108864  # [1024, 1073741824]: a map with a larger payload is refused with the reason
 
 logging:
   level: info              # trace, debug, info, warn, error, critical, off

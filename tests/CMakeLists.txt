@@ -17,7 +17,9 @@ add_subdirectory(ros2)
 # The DDS Security keystore tool deploy/security/cdik-keystore.sh (issue 14).
 add_subdirectory(security)
 
-# Deployment (issue 15, point 5): the Debian package, the systemd units, the node's notify protocol.
+# Deployment (issue 15, point 5): the Debian package, the systemd units, the node's notify protocol. Faults and bad
+# input (issue 15): the bad-input corpus.
 if(CDIK_BUILD_NODE)
   add_subdirectory(deploy)
+  add_subdirectory(faults)
 endif()

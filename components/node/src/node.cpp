@@ -332,7 +332,8 @@ CdikNode::CdikNode(NodeOptions options) : impl_(std::make_unique<Impl>()) {
   n.checkAgainstScene();
   n.deadline_s = dds::derivedDeadline(n.controller.loopPeriod(), n.config.qos.deadline_allowance);
   n.mailbox = std::make_unique<ConfigMailbox>(n.controller);
-  const ObstaclePipelineContext context{&n.scene, &n.model, &n.rejections};
+  const ObstaclePipelineContext context{&n.scene, &n.model, &n.rejections,
+                                        static_cast<std::size_t>(n.config.obstacles.max_map_bytes)};
   n.obstacles = options.obstacle_pipeline ? options.obstacle_pipeline(context) : makeUnbuiltObstaclePipeline(context);
   n.visual_factory = std::move(options.visual_output);
   n.loop_alive = std::move(options.loop_alive);

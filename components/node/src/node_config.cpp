@@ -349,10 +349,11 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
     }
   }
 
-  const Section obstacles = root.child("obstacles", {"enabled", "on_stale"});
+  const Section obstacles = root.child("obstacles", {"enabled", "on_stale", "max_map_bytes"});
   config.obstacles.enabled = obstacles.boolean("enabled", config.obstacles.enabled);
   config.obstacles.on_stale = obstacles.choice<StaleMapPolicy>(
       "on_stale", config.obstacles.on_stale, {{"keep", StaleMapPolicy::kKeep}, {"hold", StaleMapPolicy::kHold}});
+  config.obstacles.max_map_bytes = obstacles.integer("max_map_bytes", config.obstacles.max_map_bytes, 1 << 10, 1 << 30);
 
   const Section logging = root.child("logging", {"level", "timing_csv"});
   config.logging.level = logging.choice<std::string>("level", config.logging.level,

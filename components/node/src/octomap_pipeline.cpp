@@ -40,8 +40,10 @@ std::string sceneYaml(const core::SceneFile& scene, std::string& base_dir) {
 
 }  // namespace
 
-OctomapPipeline::OctomapPipeline(const ObstaclePipelineContext& context, const OctomapPipelineOptions& options)
+OctomapPipeline::OctomapPipeline(const ObstaclePipelineContext& context, const OctomapPipelineOptions& given)
     : rejections_(context.rejections) {
+  OctomapPipelineOptions options = given;
+  if (context.max_map_bytes > 0) options.build.max_payload_bytes = context.max_map_bytes;
   const core::SceneFile& scene = *context.scene;
   const core::SceneModel& model = *context.model;
   obstacles::MapContext map_context;

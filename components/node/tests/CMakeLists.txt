@@ -60,7 +60,6 @@ cdik_node_pytest_cases(cdik_node_process test_node_processes.py 90 "integration"
   test_every_rejection_is_on_the_status_topic
   test_clean_shutdown_with_final_zero_velocity
   test_stop_during_start_up
-  test_config_validation_errors
   test_bimanual_joint_names_are_unique
   test_octomap_blocking_the_path_changes_the_commands
   test_bad_maps_are_rejected_and_the_previous_map_stays

@@ -26,7 +26,6 @@ NODE = os.environ.get("CDIK_NODE_EXE", "")
 OPERATOR = os.environ.get("CDIK_OPERATOR_EXE", "")
 LISTENER = os.environ.get("CDIK_LISTENER_EXE", "")
 MAP_PUBLISHER = os.environ.get("CDIK_MAP_PUBLISHER_EXE", "")
-SOURCE_DIR = Path(os.environ.get("CDIK_SOURCE_DIR", Path(__file__).resolve().parents[3]))
 
 pytestmark = pytest.mark.skipif(not (NODE and OPERATOR and LISTENER), reason="executables not given")
 
@@ -37,7 +36,6 @@ TEST_INDEX = {
     "test_every_rejection_is_on_the_status_topic": 3,
     "test_clean_shutdown_with_final_zero_velocity": 4,
     "test_stop_during_start_up": 5,
-    "test_config_validation_errors": 6,
     "test_bimanual_joint_names_are_unique": 7,
     "test_octomap_blocking_the_path_changes_the_commands": 8,
     "test_bad_maps_are_rejected_and_the_previous_map_stays": 9,
@@ -224,37 +222,6 @@ def test_stop_during_start_up(run):
     node.signal(signal.SIGINT)
     assert node.wait(10) == 0, node.output()
     assert "stop requested during start-up" in node.output()
-
-
-CONFIG_ERRORS = [
-    ("loop: {trigger: sometimes}\n", ["loop.trigger", "'sometimes'", "timer, pose"]),
-    ("status: {rate: 0}\n", ["status.rate", "0 is out of range", "(0, 1000] Hz"]),
-    ("dds: {domain_id: 300}\n", ["dds.domain_id", "300", "0..232"]),
-    ("topics: {joint_command: cdik/joint_command}\n", ["topics.joint_command", "not absolute"]),
-    ("parameters: {clearance: -1}\n", ["parameters.clearance", "-1", "range"]),
-    ("loop: {rate_hz: 3}\n", ["loop.rate_hz", "unknown field"]),
-    ("topics: {chains: {leftarm: {target_pose: /x}}}\n", ["topics.chains.leftarm", "no chain 'leftarm'", "arm"]),
-    ("parameters: {hold_timeout: 0.001}\n", ["parameters.hold_timeout", "shorter than the loop period"]),
-    ("qos: {pose_reader: no_such_profile}\n", ["no_such_profile"]),
-]
-
-
-def test_config_validation_errors(run):
-    for index, (yaml, fragments) in enumerate(CONFIG_ERRORS):
-        path = run.dir / f"bad{index}.yaml"
-        prefix = "" if yaml.startswith("dds:") else f"dds: {{domain_id: {run.domain}}}\n"
-        path.write_text(prefix + yaml)
-        node = run(f"node{index}", [NODE, "--config", path, "--check-config"])
-        code = node.wait(30)
-        output = node.output()
-        expected = 1 if "no_such_profile" in yaml else 2  # a profile missing from the QoS file is a DDS error
-        assert code == expected, f"{yaml!r}: exit {code}\n{output}"
-        for fragment in fragments:
-            assert fragment in output, f"{yaml!r}: '{fragment}' not in:\n{output}"
-    # The documented example is valid.
-    node = run("example", [NODE, "--config", SOURCE_DIR / "deploy" / "cdik.yaml", "--check-config",
-                           "--domain", run.domain])
-    assert node.wait(30) == 0, node.output()
 
 
 def test_bimanual_joint_names_are_unique(run):

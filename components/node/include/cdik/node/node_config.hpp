@@ -182,6 +182,9 @@ struct NodeConfig {
   struct Obstacles {
     bool enabled = true;  ///< subscribe the OctoMap topics
     StaleMapPolicy on_stale = StaleMapPolicy::kKeep;
+    /// Maps with a larger payload are refused (the reason on /cdik/status), bytes, [1 KiB, 1 GiB]: a map over the
+    /// DDS reader's or the host's means is refused rather than decoded.
+    int max_map_bytes = 64 << 20;
   } obstacles;
 
   struct Logging {

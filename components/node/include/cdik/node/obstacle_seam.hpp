@@ -76,6 +76,8 @@ struct ObstaclePipelineContext {
   const core::SceneFile* scene = nullptr;
   const core::SceneModel* model = nullptr;
   RejectionReporter* rejections = nullptr;
+  /// Maps with a larger payload are refused with the reason, bytes (obstacles.max_map_bytes); 0: the pipeline's own.
+  std::size_t max_map_bytes = 0;
 };
 
 using ObstaclePipelineFactory = std::function<std::unique_ptr<ObstaclePipeline>(const ObstaclePipelineContext&)>;
