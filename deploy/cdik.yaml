@@ -72,6 +72,8 @@ startup:
 input:
   max_pose_age: 0.1          # s, [0, 3600]: reject a pose stamped longer ago (or as far ahead); 0: no check
   quaternion_tolerance: 0.001  # (0, 0.1]: reject a pose whose | |q| - 1 | is larger
+  operator_handover: 0.25    # s, [0, 60]: one publisher drives a chain; another's poses are refused ("second
+                             # publisher") until the first has sent none this long; 0: take every publisher's
 
 command:
   joint_name_prefix: auto  # auto: URDF names for one chain, "<chain>_<joint>" for several; none; chain

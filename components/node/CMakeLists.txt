@@ -15,6 +15,7 @@ add_library(cdik_node_lib STATIC
   src/node.cpp
   src/node_config.cpp
   src/obstacle_seam.cpp
+  src/pose_ownership.cpp
   src/pose_validation.cpp
   src/realtime_setup.cpp
   src/startup_settle.cpp

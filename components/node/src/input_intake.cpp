@@ -19,9 +19,10 @@ namespace cdik::node {
 namespace fdds = eprosima::fastdds::dds;
 
 PoseIntake::PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot,
-                       LoopWakeup& wakeup, RejectionReporter& rejections)
+                       LoopWakeup& wakeup, RejectionReporter& rejections, double operator_handover_s)
     : ReaderDiagnostics(std::move(topic)),
       validator_(std::move(validator)),
+      ownership_(operator_handover_s),
       slot_(slot),
       wakeup_(wakeup),
       rejections_(rejections) {}
@@ -82,8 +83,12 @@ void PoseIntake::on_data_available(fdds::DataReader* reader) {
       rejections_.reportRejection(topic(), std::string(toString(kind)) + ": " + reason);
       continue;
     }
-    const std::uint64_t sequence = accepted_.fetch_add(1, std::memory_order_relaxed) + 1;
     const std::int64_t received = monotonicNs();
+    if (!ownership_.admit(info.sample_identity.writer_guid(), received, reason)) {
+      rejections_.reportRejection(topic(), std::string(toString(PoseRejection::kSecondPublisher)) + ": " + reason);
+      continue;
+    }
+    const std::uint64_t sequence = accepted_.fetch_add(1, std::memory_order_relaxed) + 1;
     slot_.publishWith([&](TargetSample& target) {
       target.X_ST = X_ST;
       target.received_ns = received;

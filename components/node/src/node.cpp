@@ -226,7 +226,8 @@ void CdikNode::Impl::createEntities() {
   for (std::size_t c = 0; c < model.chains.size(); ++c) {
     const std::string topic = targetPoseTopic(config, model.chains[c].name);
     pose_intakes.push_back(std::make_unique<PoseIntake>(topic, PoseValidator(scene, model, static_cast<int>(c), limits),
-                                                        inputs.targets[c], inputs.wakeup, rejections));
+                                                        inputs.targets[c], inputs.wakeup, rejections,
+                                                        config.input.operator_handover));
     PoseIntake* intake = pose_intakes.back().get();
     intake->setHasAnyPublisherReader(!config.qos.pose_reader_any.empty());
     intake->setDeadlineReader(reader(topic, pose_type, config.qos.pose_reader, deadline_s, intake, kReaderMask));

@@ -285,10 +285,12 @@ void readConfig(const Section& root, const std::string& base_dir, NodeConfig& co
   config.startup.first_poses_window =
       startup.number("first_poses_window", config.startup.first_poses_window, 0.0, 30.0, false, "s");
 
-  const Section input = root.child("input", {"max_pose_age", "quaternion_tolerance"});
+  const Section input = root.child("input", {"max_pose_age", "quaternion_tolerance", "operator_handover"});
   config.input.max_pose_age = input.number("max_pose_age", config.input.max_pose_age, 0.0, 3600.0, false, "s");
   config.input.quaternion_tolerance =
       input.number("quaternion_tolerance", config.input.quaternion_tolerance, 0.0, 0.1, true, "");
+  config.input.operator_handover =
+      input.number("operator_handover", config.input.operator_handover, 0.0, 60.0, false, "s");
 
   const Section command = root.child("command", {"joint_name_prefix", "stamp", "writer_thread"});
   config.command.joint_name_prefix = command.choice<JointNamePrefix>(

@@ -21,6 +21,8 @@ const char* toString(PoseRejection rejection) {
       return "stale stamp";
     case PoseRejection::kFuture:
       return "stamp in the future";
+    case PoseRejection::kSecondPublisher:
+      return "second publisher";
   }
   return "?";
 }

@@ -6,6 +6,7 @@
 
 #include "cdik/core/scene_builder.hpp"
 #include "cdik/node/clock.hpp"
+#include "cdik/node/pose_ownership.hpp"
 #include "cdik/node/pose_validation.hpp"
 
 namespace cdik::node {
@@ -108,6 +109,38 @@ TEST_F(PoseValidationTest, RejectsStaleAndFutureStamps) {
 TEST_F(PoseValidationTest, AZeroMaxAgeSwitchesTheStampCheckOff) {
   const PoseValidator any_age(bimanual().scene, bimanual().model, 0, PoseCheckLimits{1e-3, 0.0});
   EXPECT_TRUE(any_age.check(poseAt("world", 0), now, X_ST, kind, reason)) << reason;
+}
+
+eprosima::fastrtps::rtps::GUID_t writerGuid(std::uint8_t id) {
+  eprosima::fastrtps::rtps::GUID_t guid;
+  guid.guidPrefix.value[0] = id;
+  guid.entityId.value[3] = 0x03;
+  return guid;
+}
+
+TEST(PoseOwnership, TheDrivingPublisherKeepsTheChainUntilItFallsSilent) {
+  PoseOwnership ownership(0.25);
+  const std::int64_t t0 = secondsToNs(100.0);
+  std::string reason;
+  EXPECT_TRUE(ownership.admit(writerGuid(1), t0, reason));
+  // A second publisher while the first streams: refused, naming both and the handover time.
+  EXPECT_FALSE(ownership.admit(writerGuid(2), t0 + secondsToNs(0.004), reason));
+  EXPECT_NE(reason.find("while 01"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("after 0.250 s"), std::string::npos) << reason;
+  EXPECT_TRUE(ownership.admit(writerGuid(1), t0 + secondsToNs(0.008), reason));
+  // The first one's gaps shorter than the handover keep it the owner.
+  EXPECT_FALSE(ownership.admit(writerGuid(2), t0 + secondsToNs(0.2), reason));
+  // Silent longer than the handover: the next publisher to send takes over, and the first is now the second.
+  EXPECT_TRUE(ownership.admit(writerGuid(2), t0 + secondsToNs(0.3), reason));
+  EXPECT_FALSE(ownership.admit(writerGuid(1), t0 + secondsToNs(0.31), reason));
+}
+
+TEST(PoseOwnership, AZeroHandoverTakesEveryPublisher) {
+  PoseOwnership ownership(0.0);
+  std::string reason;
+  EXPECT_TRUE(ownership.admit(writerGuid(1), 1000, reason));
+  EXPECT_TRUE(ownership.admit(writerGuid(2), 1001, reason));
+  EXPECT_TRUE(ownership.admit(writerGuid(1), 1002, reason));
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "cdik/node/control_loop.hpp"
 #include "cdik/node/input_rejections.hpp"
 #include "cdik/node/obstacle_seam.hpp"
+#include "cdik/node/pose_ownership.hpp"
 #include "cdik/node/pose_validation.hpp"
 #include "cdik/ros_dds/diagnostics.hpp"
 
@@ -37,8 +38,9 @@ using ReaderDiagnostics = ros_dds::ReaderDiagnostics;
 /// from the deadline reader only, so each pose counts once.
 class PoseIntake final : public ReaderDiagnostics {
  public:
+  /// `operator_handover_s`: input.operator_handover (pose_ownership.hpp).
   PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot, LoopWakeup& wakeup,
-             RejectionReporter& rejections);
+             RejectionReporter& rejections, double operator_handover_s);
 
   /// The reader whose matched writers the other reader leaves to it (set right after its creation: nothing can
   /// match before discovery, milliseconds later).
@@ -60,6 +62,7 @@ class PoseIntake final : public ReaderDiagnostics {
 
  private:
   PoseValidator validator_;
+  PoseOwnership ownership_;
   SharedLatestValueSlot<TargetSample>& slot_;
   LoopWakeup& wakeup_;
   RejectionReporter& rejections_;

@@ -133,6 +133,9 @@ struct NodeConfig {
   struct Input {
     double max_pose_age = 0.1;           ///< s; a pose stamped longer ago (or as far ahead) is stale; 0: off
     double quaternion_tolerance = 1e-3;  ///< | |q| - 1 | above this: rejected
+    /// s: while one publisher drives a chain, another's poses are refused until the first has sent none for this
+    /// long (pose_ownership.hpp); 0: every publisher's poses are taken
+    double operator_handover = 0.25;
   } input;
 
   struct Command {

@@ -25,7 +25,15 @@ struct PoseInput {
   double orientation_xyzw[4] = {0.0, 0.0, 0.0, 1.0};
 };
 
-enum class PoseRejection : std::uint8_t { kNone = 0, kNotFinite, kNonUnitQuaternion, kUnknownFrame, kStale, kFuture };
+enum class PoseRejection : std::uint8_t {
+  kNone = 0,
+  kNotFinite,
+  kNonUnitQuaternion,
+  kUnknownFrame,
+  kStale,
+  kFuture,
+  kSecondPublisher,  ///< valid, but another publisher drives the chain (pose_ownership.hpp)
+};
 
 const char* toString(PoseRejection rejection);
 
