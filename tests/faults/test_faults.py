@@ -3,10 +3,19 @@
 - a second operator publishing poses beside the first: one publisher drives a chain (pose_ownership.hpp); the
   second's poses are refused ("second publisher") while the first streams, the pose-triggered loop keeps the
   first's 125 Hz (it once ran at 292 Hz on two operators' poses), and when the first stops the second takes over
-  after input.operator_handover.
-DDS domain 166.
+  after input.operator_handover;
+- kill -9 of the operator: the node holds within one deadline, and follows again when an operator returns; no
+  command over the joint velocity limits or within clearance - 0.3 mm (every command measured by cdik-listener's
+  independent distance check);
+- 100 Hz parameter spam, valid and invalid values alternating: the loop keeps its 125 Hz, no overrun;
+- a CPU hog on both cores: late wake-ups are logged as the host's, and still no unsafe command.
+DDS domains 166..169.
 """
 import json
+import math
+import multiprocessing
+import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -16,7 +25,38 @@ sys.path.insert(0, str(HERE.parents[0] / "interop"))
 import scenario  # noqa: E402
 from scenario import Host, Processes  # noqa: E402
 
-DOMAIN_TWO_OPERATORS = 166
+DOMAIN_TWO_OPERATORS, DOMAIN_KILLED_OPERATOR, DOMAIN_PARAMETER_SPAM, DOMAIN_CPU_HOG = 166, 167, 168, 169
+CLEARANCE_M = 0.010          # ur10e_box's clearance
+DISTANCE_TOLERANCE_M = 0.0003  # issue 15: never within clearance - 0.3 mm
+MAX_JOINT_SPEED = math.pi    # rad/s: the UR10e's fastest joint limit (wrists; the others are 2.094)
+CYCLE_S, DEADLINE_S = 0.008, 0.012
+
+
+def start_node(procs, directory, domain, extra=""):
+    config = directory / "cdik.yaml"
+    config.write_text(f"dds: {{domain_id: {domain}}}\nstartup: {{first_pose_wait: 0}}\n{extra}")
+    node = procs.start("node", [scenario.NODE, "--config", config], Host())
+    scenario.wait_for(lambda: "running; SIGINT or SIGTERM stops" in node.output(), 60, "the node", [node])
+    return node
+
+
+def start_listener(procs, directory, domain, seconds):
+    summary, statuses = directory / "listener.json", directory / "status.jsonl"
+    listener = procs.start("listener", [scenario.LISTENER, "--domain", domain, "--duration", seconds, "--wait-first",
+                                        "30", "--summary-json", summary, "--status-jsonl", statuses,
+                                        "--scene", "ur10e_box"], Host())
+    return listener, summary, statuses
+
+
+def assert_safe(result):
+    """Every command within the velocity limits and, measured independently, outside clearance - 0.3 mm."""
+    assert result["max_velocity"] <= MAX_JOINT_SPEED + 1e-9, result
+    assert result["independent_commands_measured"] == result["commands"], result
+    assert result["independent_min_distance_m"] >= CLEARANCE_M - DISTANCE_TOLERANCE_M, result
+
+
+def status_lines(path):
+    return [json.loads(line) for line in path.read_text().splitlines() if line.strip().startswith("{")]
 
 
 def test_a_second_operator_is_refused_until_the_first_falls_silent(tmp_path):
@@ -57,3 +97,131 @@ def test_a_second_operator_is_refused_until_the_first_falls_silent(tmp_path):
     assert "TRACKING" in states[states.index("HOLDING"):], f"the second operator did not take over: {states}"
     print(f"refused: {refusals[0]}\nlistener {result['rate_hz']:.1f} Hz, states {states}; second started "
           f"{first_ended - second_started:.2f} s before the first's end")
+
+
+def test_kill_9_of_the_operator_holds_within_a_deadline_and_resumes(tmp_path):
+    scenario.require_executables()
+    procs = Processes(tmp_path)
+    domain = DOMAIN_KILLED_OPERATOR
+    try:
+        node = start_node(procs, tmp_path, domain)
+        listener, summary, statuses = start_listener(procs, tmp_path, domain, 7)
+        operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "20"], Host())
+        scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
+        time.sleep(1.5)  # the path is moving (1 s dwell first)
+        operator.popen.send_signal(signal.SIGKILL)
+        killed = time.monotonic()
+        operator.popen.wait()
+        time.sleep(1.0)
+        returned = time.monotonic()
+        again = procs.start("again", [scenario.OPERATOR, "--domain", domain, "--duration", "3", "--no-wait-command"],
+                            Host())
+        assert listener.wait(60) == 0, listener.output()
+        again.wait(60)
+    finally:
+        procs.stop_all()
+    result = json.loads(summary.read_text())
+    lines = status_lines(statuses)
+    before = [s for s in lines if s["t_s"] < killed]
+    assert before and before[-1]["state"] == "TRACKING", before[-3:]
+    # The loop's cycle at the kill, from the last status before it (125 Hz); the hold must come within one deadline
+    # of the last pose (sent at most one period before the kill) plus the cycle that notices it.
+    cycle_at_kill = before[-1]["cycle"] + (killed - before[-1]["t_s"]) / CYCLE_S
+    first_hold = next(s for s in lines if s["t_s"] >= killed and s["state"] == "HOLDING")
+    hold_after_ms = (first_hold["cycle"] - cycle_at_kill) * CYCLE_S * 1e3
+    held = [s for s in lines if killed + 0.1 < s["t_s"] < returned]
+    assert held and all(s["state"] == "HOLDING" for s in held), held[:3]
+    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the kill"
+    assert any(s["state"] == "TRACKING" for s in lines if s["t_s"] > returned), "no resume when the operator returned"
+    assert_safe(result)
+    print(f"kill -9: HOLDING by cycle {first_hold['cycle']} ({hold_after_ms:.1f} ms after the kill, status seen "
+          f"{(first_hold['t_s'] - killed) * 1e3:.1f} ms after); resumed; {result['commands']} commands at "
+          f"{result['rate_hz']:.1f} Hz, max |qd| {result['max_velocity']:.3f} rad/s, independent min distance "
+          f"{result['independent_min_distance_m'] * 1e3:.2f} mm")
+
+
+def spam_parameters(domain, seconds, counts):
+    """100 Hz of rcl_interfaces/Parameter on /cdik/parameter_updates: clearance 0.010 and -1 alternating."""
+    from cyclonedds.domain import DomainParticipant
+    from cyclonedds.pub import DataWriter
+    from cyclonedds.topic import Topic
+    import ros2_types as t
+    dp = DomainParticipant(domain)
+    writer = DataWriter(dp, Topic(dp, "rt/cdik/parameter_updates", t.Parameter), qos=t.default_qos(10))
+    deadline = time.monotonic() + 20
+    while writer.get_publication_matched_status().current_count == 0 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    start = time.monotonic()
+    tick = 0
+    while time.monotonic() - start < seconds:
+        value = 0.010 if tick % 2 == 0 else -1.0
+        writer.write(t.Parameter(name="clearance", value=t.ParameterValue(type=t.PARAMETER_DOUBLE,
+                                                                         double_value=value)))
+        counts["written"] = counts.get("written", 0) + 1
+        tick += 1
+        time.sleep(max(0.0, start + tick * 0.01 - time.monotonic()))
+
+
+def test_100_hz_parameter_spam_leaves_the_loop_unaffected(tmp_path):
+    scenario.require_executables()
+    pytest = __import__("pytest")
+    pytest.importorskip("cyclonedds")
+    procs = Processes(tmp_path)
+    domain = DOMAIN_PARAMETER_SPAM
+    counts = {}
+    try:
+        node = start_node(procs, tmp_path, domain)
+        listener, summary, _ = start_listener(procs, tmp_path, domain, 5)
+        operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "8"], Host())
+        scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
+        spam_parameters(domain, 4.0, counts)
+        assert listener.wait(60) == 0, listener.output()
+        operator.wait(60)
+    finally:
+        procs.stop_all()
+    result = json.loads(summary.read_text())
+    assert counts["written"] >= 350, counts
+    assert 124.0 <= result["rate_hz"] <= 126.0 and result["overruns"] == 0, result
+    assert result["gaps_over_deadline"] <= 3, result
+    assert result["rejected_inputs"] >= counts["written"] // 2 - 10, (counts, result["rejected_inputs"])
+    assert_safe(result)
+    print(f"{counts['written']} parameter updates in 4 s (half refused: {result['rejected_inputs']} rejections); "
+          f"commands {result['rate_hz']:.1f} Hz, {result['gaps_over_deadline']} gaps over the deadline, "
+          f"{result['overruns']} overruns")
+
+
+def burn(seconds):
+    end = time.monotonic() + seconds
+    x = 0
+    while time.monotonic() < end:
+        x += 1
+
+
+def test_a_cpu_hog_on_both_cores_never_makes_a_command_unsafe(tmp_path):
+    scenario.require_executables()
+    procs = Processes(tmp_path)
+    domain = DOMAIN_CPU_HOG
+    try:
+        node = start_node(procs, tmp_path, domain)
+        listener, summary, _ = start_listener(procs, tmp_path, domain, 6)
+        operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "9"], Host())
+        scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
+        time.sleep(1.0)
+        hogs = [multiprocessing.Process(target=burn, args=(3.0,)) for _ in range(2 * (os.cpu_count() or 2))]
+        for hog in hogs:
+            hog.start()
+        for hog in hogs:
+            hog.join()
+        assert listener.wait(60) == 0, listener.output()
+        operator.wait(60)
+    finally:
+        procs.stop_all()
+    result = json.loads(summary.read_text())
+    log = node.output()
+    late = [line for line in log.splitlines() if "late (host stall, not cdik's compute)" in line]
+    assert_safe(result)
+    print(f"CPU hog ({2 * (os.cpu_count() or 2)} busy processes for 3 s): {result['commands']} commands at "
+          f"{result['rate_hz']:.1f} Hz, {result['gaps_over_deadline']} gaps over the deadline, overruns "
+          f"{result['overruns']}, holds {result['holds']}, {len(late)} late-wake-up log lines; max |qd| "
+          f"{result['max_velocity']:.3f} rad/s, independent min distance "
+          f"{result['independent_min_distance_m'] * 1e3:.2f} mm")
