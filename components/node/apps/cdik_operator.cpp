@@ -225,6 +225,11 @@ int main(int argc, char** argv) {
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &at, nullptr) == EINTR) {
       }
       next += period;
+      // Woken more than a period late (a host stall): the ticks missed are skipped, not written in a burst. A
+      // device samples now; it does not replay the poses it could not send, which a pose-triggered node would
+      // each follow (measured: 182-234 Hz of commands on a loaded host).
+      const std::int64_t now = node::monotonicNs();
+      if (now > next) next += ((now - next) / period + 1) * period;
     };
 
     // Hold the first pose until the node answers (its start-up may search a collision-free IK of it).
