@@ -259,6 +259,9 @@ def drive_through(run, name, map_args=None, duration=5.5, config_extra=""):
                                          "--scene", "ur10e_box")
     maps_output = ""
     if map_args is not None:
+        # The listener sees every status only once its status reader has matched: the maps' refusals during the
+        # node's start-up are reported one status each (a later one replaces an earlier one not yet published).
+        wait_for_text(node, "/cdik/status: a reader matched", 30)
         publisher = run(f"{name}_maps", [MAP_PUBLISHER, "--domain", run.domain, *map_args])
         finish(publisher)
         maps_output = publisher.output()
