@@ -8,8 +8,10 @@
   command over the joint velocity limits or within clearance - 0.3 mm (every command measured by cdik-listener's
   independent distance check);
 - 100 Hz parameter spam, valid and invalid values alternating: the loop keeps its 125 Hz, no overrun;
-- a CPU hog on both cores: late wake-ups are logged as the host's, and still no unsafe command.
-DDS domains 166..169.
+- a CPU hog on both cores: late wake-ups are logged as the host's, and still no unsafe command;
+- kill -9 of the obstacle publisher (10 Hz maps, obstacles.on_stale: hold): the map turns stale after
+  obstacle_timeout and the node holds with that reason, then follows again when a publisher returns.
+DDS domains 166..170.
 """
 import json
 import math
@@ -26,6 +28,9 @@ import scenario  # noqa: E402
 from scenario import Host, Processes  # noqa: E402
 
 DOMAIN_TWO_OPERATORS, DOMAIN_KILLED_OPERATOR, DOMAIN_PARAMETER_SPAM, DOMAIN_CPU_HOG = 166, 167, 168, 169
+DOMAIN_KILLED_MAPS = 170
+MAP_PUBLISHER = os.environ.get("CDIK_MAP_PUBLISHER_EXE", "")
+FAR_BOX = "0.6,0.6,0.6,0.7,0.7,0.7"  # m: a map the path never comes near (the fault is its staleness)
 CLEARANCE_M = 0.010          # ur10e_box's clearance
 DISTANCE_TOLERANCE_M = 0.0003  # issue 15: never within clearance - 0.3 mm
 MAX_JOINT_SPEED = math.pi    # rad/s: the UR10e's fastest joint limit (wrists; the others are 2.094)
@@ -225,3 +230,47 @@ def test_a_cpu_hog_on_both_cores_never_makes_a_command_unsafe(tmp_path):
           f"{result['overruns']}, holds {result['holds']}, {len(late)} late-wake-up log lines; max |qd| "
           f"{result['max_velocity']:.3f} rad/s, independent min distance "
           f"{result['independent_min_distance_m'] * 1e3:.2f} mm")
+
+
+def test_kill_9_of_the_obstacle_publisher_holds_as_configured(tmp_path):
+    scenario.require_executables()
+    pytest = __import__("pytest")
+    if not MAP_PUBLISHER:
+        pytest.skip("CDIK_MAP_PUBLISHER_EXE not given")
+    procs = Processes(tmp_path)
+    domain = DOMAIN_KILLED_MAPS
+    timeout_s = 0.5
+    try:
+        node = start_node(procs, tmp_path, domain,
+                          f"parameters: {{obstacle_timeout: {timeout_s}}}\nobstacles: {{on_stale: hold}}\n")
+        listener, summary, statuses = start_listener(procs, tmp_path, domain, 8)
+        maps = procs.start("maps", [MAP_PUBLISHER, "--domain", domain, "--box", FAR_BOX, "--count", "0", "--rate",
+                                    "10", "--duration", "30"], Host())
+        operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "12"], Host())
+        scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
+        time.sleep(1.5)
+        maps.popen.send_signal(signal.SIGKILL)
+        killed = time.monotonic()
+        maps.popen.wait()
+        scenario.wait_for(lambda: "is stale (" in node.output(), 10, "the stale map", [node])
+        time.sleep(1.0)
+        returned = time.monotonic()
+        again = procs.start("maps_again", [MAP_PUBLISHER, "--domain", domain, "--box", FAR_BOX, "--count", "0",
+                                           "--rate", "10", "--duration", "2"], Host())
+        assert listener.wait(60) == 0, listener.output()
+        again.wait(60)
+        operator.wait(60)
+    finally:
+        procs.stop_all()
+    result = json.loads(summary.read_text())
+    lines = status_lines(statuses)
+    held = [s for s in lines if killed + timeout_s + 0.15 < s["t_s"] < returned]
+    assert held and all(s["state"] == "HOLDING" for s in held), [s["state"] for s in held][:5]
+    first_hold = next(s for s in lines if s["t_s"] > killed and s["state"] == "HOLDING")
+    assert first_hold["t_s"] - killed <= timeout_s + 0.15, first_hold["t_s"] - killed
+    assert any(s["state"] == "TRACKING" for s in lines if s["t_s"] > returned), "no resume with fresh maps"
+    assert "is fresh again" in node.output(), node.output()
+    assert_safe(result)
+    print(f"obstacle publisher kill -9: HOLDING {(first_hold['t_s'] - killed) * 1e3:.0f} ms after (obstacle_timeout "
+          f"{timeout_s} s + the last map's age), resumed with fresh maps; {result['commands']} commands at "
+          f"{result['rate_hz']:.1f} Hz, min distance {result['independent_min_distance_m'] * 1e3:.2f} mm")
