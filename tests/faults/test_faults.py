@@ -10,8 +10,11 @@
 - 100 Hz parameter spam, valid and invalid values alternating: the loop keeps its 125 Hz, no overrun;
 - a CPU hog on both cores: late wake-ups are logged as the host's, and still no unsafe command;
 - kill -9 of the obstacle publisher (10 Hz maps, obstacles.on_stale: hold): the map turns stale after
-  obstacle_timeout and the node holds with that reason, then follows again when a publisher returns.
-DDS domains 166..170.
+  obstacle_timeout and the node holds with that reason, then follows again when a publisher returns;
+- kill -9 of the node under a running robot (state.source: joint_states; the robot is a position-controlled
+  simulation here that reports the commanded positions as /joint_states): the restarted node starts from the measured
+  state, and its first commands do not jump from it.
+DDS domains 166..171.
 """
 import json
 import math
@@ -28,7 +31,7 @@ import scenario  # noqa: E402
 from scenario import Host, Processes  # noqa: E402
 
 DOMAIN_TWO_OPERATORS, DOMAIN_KILLED_OPERATOR, DOMAIN_PARAMETER_SPAM, DOMAIN_CPU_HOG = 166, 167, 168, 169
-DOMAIN_KILLED_MAPS = 170
+DOMAIN_KILLED_MAPS, DOMAIN_KILLED_NODE = 170, 171
 MAP_PUBLISHER = os.environ.get("CDIK_MAP_PUBLISHER_EXE", "")
 FAR_BOX = "0.6,0.6,0.6,0.7,0.7,0.7"  # m: a map the path never comes near (the fault is its staleness)
 CLEARANCE_M = 0.010          # ur10e_box's clearance
@@ -274,3 +277,90 @@ def test_kill_9_of_the_obstacle_publisher_holds_as_configured(tmp_path):
     print(f"obstacle publisher kill -9: HOLDING {(first_hold['t_s'] - killed) * 1e3:.0f} ms after (obstacle_timeout "
           f"{timeout_s} s + the last map's age), resumed with fresh maps; {result['commands']} commands at "
           f"{result['rate_hz']:.1f} Hz, min distance {result['independent_min_distance_m'] * 1e3:.2f} mm")
+
+
+class PositionControlledRobot:
+    """A robot that goes where it is commanded: /joint_states at 125 Hz with the last commanded positions (from
+    scenario.INITIAL_Q until the first command). Its own Cyclone DDS participant, in a thread of this process."""
+
+    def __init__(self, domain):
+        import threading
+        from cyclonedds.domain import DomainParticipant
+        from cyclonedds.pub import DataWriter
+        from cyclonedds.sub import DataReader
+        from cyclonedds.topic import Topic
+        import ros2_types as t
+        self.t = t
+        dp = DomainParticipant(domain)
+        self.commands = DataReader(dp, Topic(dp, "rt/cdik/joint_command", t.JointState), qos=t.sensor_data_qos())
+        self.states = DataWriter(dp, Topic(dp, "rt/joint_states", t.JointState), qos=t.sensor_data_qos())
+        self.q = list(scenario.INITIAL_Q)
+        self.commanded = 0
+        self.received = []  # every command's positions, in order
+        self.running = True
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        from cyclonedds.sub import InvalidSample
+        start, tick = time.monotonic(), 0
+        while self.running:
+            for command in self.commands.take(N=64):
+                if not isinstance(command, InvalidSample) and len(command.position) == len(self.q):
+                    self.q = list(command.position)
+                    self.received.append(self.q)
+                    self.commanded += 1
+            now_ns = time.time_ns()
+            self.states.write(self.t.JointState(
+                header=self.t.Header(stamp=self.t.Time(sec=now_ns // 1_000_000_000, nanosec=now_ns % 1_000_000_000)),
+                name=list(scenario.UR_JOINTS), position=list(self.q), velocity=[0.0] * len(self.q)))
+            tick += 1
+            time.sleep(max(0.0, start + tick / 125.0 - time.monotonic()))
+
+    def stop(self):
+        self.running = False
+        self.thread.join()
+
+
+def test_kill_9_of_the_node_restarts_from_the_measured_state(tmp_path):
+    scenario.require_executables()
+    pytest = __import__("pytest")
+    pytest.importorskip("cyclonedds")
+    procs = Processes(tmp_path)
+    domain = DOMAIN_KILLED_NODE
+    extra = "state: {source: joint_states}\nstartup: {joint_states_wait: 10}\n"
+    robot = PositionControlledRobot(domain)
+    try:
+        first = start_node(procs, tmp_path, domain, extra)
+        operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "20"], Host())
+        scenario.wait_for(lambda: "-> TRACKING" in first.output(), 30, "TRACKING", [first])
+        time.sleep(2.5)  # the robot has moved along the path
+        moved = max(abs(a - b) for a, b in zip(robot.q, scenario.INITIAL_Q))
+        first.popen.send_signal(signal.SIGKILL)
+        first.popen.wait()
+        time.sleep(0.3)
+        q_measured = list(robot.q)
+        commanded_before = robot.commanded
+        (tmp_path / "second").mkdir()
+        second = start_node(procs, tmp_path / "second", domain, extra)
+        listener, summary, _ = start_listener(procs, tmp_path, domain, 2)
+        assert listener.wait(60) == 0, listener.output()
+        after = robot.received[commanded_before:]
+    finally:
+        robot.stop()
+        procs.stop_all()
+    log = second.output()
+    assert "start state from /joint_states" in log, log
+    result = json.loads(summary.read_text())
+    assert moved > 0.05, f"the robot had not moved before the kill ({moved} rad)"
+    # The restarted node's commands begin where the robot is: the first one differs from the measured state by no
+    # more than one cycle at the joint speed limit, and so does each from the one before.
+    assert len(after) > 100, len(after)
+    jump = max(abs(a - b) for a, b in zip(after[0], q_measured))
+    step = max(abs(a - b) for previous, current in zip(after, after[1:]) for a, b in zip(previous, current))
+    assert jump <= MAX_JOINT_SPEED * CYCLE_S and step <= MAX_JOINT_SPEED * CYCLE_S * 1.5, (jump, step)
+    assert_safe(result)
+    print(f"node kill -9 after the robot moved {moved:.3f} rad: restarted from /joint_states; first command "
+          f"{jump * 1e3:.3f} mrad from the measured state, largest step {step * 1e3:.2f} mrad; {len(after)} commands "
+          f"taken afterwards, {result['commands']} measured at {result['rate_hz']:.1f} Hz, max |qd| "
+          f"{result['max_velocity']:.3f} rad/s")
