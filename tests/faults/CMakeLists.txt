@@ -15,12 +15,12 @@ foreach(case IN ITEMS test_the_readme_table_is_the_corpus test_every_bad_input_g
     ENVIRONMENT "CDIK_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDIK_NODE_EXE=$<TARGET_FILE:cdik_node>;CDIK_CIRCUMNAVIGATION_EXE=$<TARGET_FILE:cdik-circumnavigation>;CDIK_BOX_OCTOMAP_EXE=$<TARGET_FILE:cdik_interop_box_octomap>;CDIK_MEASURE_EXE=$<TARGET_FILE:cdik-measure>;CDIK_MAP_PUBLISHER_EXE=$<TARGET_FILE:cdik_node_test_map_publisher>")
 endforeach()
 
-# Faults injected while an operator streams (test_faults.py): DDS domains 166..171.
+# Faults injected while an operator streams (test_faults.py): DDS domains 166..172.
 set(cdik_faults_test "${CMAKE_CURRENT_SOURCE_DIR}/test_faults.py")
 foreach(case IN ITEMS test_a_second_operator_is_refused_until_the_first_falls_silent
     test_kill_9_of_the_operator_holds_within_a_deadline_and_resumes test_100_hz_parameter_spam_leaves_the_loop_unaffected
     test_a_cpu_hog_on_both_cores_never_makes_a_command_unsafe test_kill_9_of_the_obstacle_publisher_holds_as_configured
-    test_kill_9_of_the_node_restarts_from_the_measured_state)
+    test_kill_9_of_the_node_restarts_from_the_measured_state test_a_network_partition_holds_and_heals)
   add_test(NAME faults.${case}
     COMMAND bash "${PROJECT_SOURCE_DIR}/tests/run_venv_pytest.sh" "${CDIK_VENV}" "${cdik_faults_test}::${case}"
             "pytest,cyclonedds")

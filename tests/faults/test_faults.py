@@ -13,8 +13,10 @@
   obstacle_timeout and the node holds with that reason, then follows again when a publisher returns;
 - kill -9 of the node under a running robot (state.source: joint_states; the robot is a position-controlled
   simulation here that reports the commanded positions as /joint_states): the restarted node starts from the measured
-  state, and its first commands do not jump from it.
-DDS domains 166..171.
+  state, and its first commands do not jump from it;
+- a network partition between the operator's host and the node's (two network namespaces, the link cut for 2 s):
+  the node holds within a deadline of the cut, and follows the operator again when the link heals.
+DDS domains 166..172.
 """
 import json
 import math
@@ -31,7 +33,7 @@ import scenario  # noqa: E402
 from scenario import Host, Processes  # noqa: E402
 
 DOMAIN_TWO_OPERATORS, DOMAIN_KILLED_OPERATOR, DOMAIN_PARAMETER_SPAM, DOMAIN_CPU_HOG = 166, 167, 168, 169
-DOMAIN_KILLED_MAPS, DOMAIN_KILLED_NODE = 170, 171
+DOMAIN_KILLED_MAPS, DOMAIN_KILLED_NODE, DOMAIN_PARTITION = 170, 171, 172
 MAP_PUBLISHER = os.environ.get("CDIK_MAP_PUBLISHER_EXE", "")
 FAR_BOX = "0.6,0.6,0.6,0.7,0.7,0.7"  # m: a map the path never comes near (the fault is its staleness)
 CLEARANCE_M = 0.010          # ur10e_box's clearance
@@ -364,3 +366,56 @@ def test_kill_9_of_the_node_restarts_from_the_measured_state(tmp_path):
           f"{jump * 1e3:.3f} mrad from the measured state, largest step {step * 1e3:.2f} mrad; {len(after)} commands "
           f"taken afterwards, {result['commands']} measured at {result['rate_hz']:.1f} Hz, max |qd| "
           f"{result['max_velocity']:.3f} rad/s")
+
+
+def test_a_network_partition_holds_and_heals(tmp_path):
+    import subprocess
+    import netns
+    pytest = __import__("pytest")
+    reason = netns.unavailable_reason()
+    if reason:
+        pytest.skip(reason)
+    scenario.require_executables()
+    domain = DOMAIN_PARTITION
+    with netns.TwoHosts(f"{os.getpid() % 10000}9", multicast=True) as hosts:
+        procs = Processes(tmp_path)
+        try:
+            config = tmp_path / "cdik.yaml"
+            config.write_text(f"dds: {{domain_id: {domain}, participant_profile: cdik_participant_udp}}\n"
+                              "startup: {first_pose_wait: 0}\n")
+            node = procs.start("node", [scenario.NODE, "--config", config], hosts.host("node"))
+            scenario.wait_for(lambda: "running; SIGINT or SIGTERM stops" in node.output(), 60, "the node", [node])
+            summary, statuses = tmp_path / "listener.json", tmp_path / "status.jsonl"
+            listener = procs.start("listener", [scenario.LISTENER, "--domain", domain, "--participant-profile",
+                                                "cdik_participant_udp", "--duration", "9", "--wait-first", "30",
+                                                "--summary-json", summary, "--status-jsonl", statuses,
+                                                "--scene", "ur10e_box"], hosts.host("node"))
+            operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--participant-profile",
+                                                "cdik_participant_udp", "--duration", "14"], hosts.host("peer"))
+            scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
+            time.sleep(1.5)
+            subprocess.run(["ip", "-n", hosts.peer_ns, "link", "set", hosts.peer_if, "down"], check=True)
+            cut = time.monotonic()
+            time.sleep(2.0)
+            subprocess.run(["ip", "-n", hosts.peer_ns, "link", "set", hosts.peer_if, "up"], check=True)
+            healed = time.monotonic()
+            assert listener.wait(60) == 0, listener.output()
+            operator.wait(60)
+        finally:
+            procs.stop_all()
+    result = json.loads(summary.read_text())
+    lines = status_lines(statuses)
+    before = [s for s in lines if s["t_s"] < cut]
+    assert before and before[-1]["state"] == "TRACKING", before[-3:]
+    cycle_at_cut = before[-1]["cycle"] + (cut - before[-1]["t_s"]) / CYCLE_S
+    first_hold = next(s for s in lines if s["t_s"] >= cut and s["state"] == "HOLDING")
+    hold_after_ms = (first_hold["cycle"] - cycle_at_cut) * CYCLE_S * 1e3
+    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the cut"
+    held = [s for s in lines if cut + 0.1 < s["t_s"] < healed]
+    assert held and all(s["state"] == "HOLDING" for s in held), [s["state"] for s in held][:5]
+    resumed = next((s for s in lines if s["t_s"] > healed and s["state"] == "TRACKING"), None)
+    assert resumed is not None, "no resume after the link healed"
+    assert_safe(result)
+    print(f"partition 2 s: HOLDING {hold_after_ms:.1f} ms after the cut, TRACKING "
+          f"{(resumed['t_s'] - healed) * 1e3:.0f} ms after the heal; {result['commands']} commands at "
+          f"{result['rate_hz']:.1f} Hz, min distance {result['independent_min_distance_m'] * 1e3:.2f} mm")
