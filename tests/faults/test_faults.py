@@ -69,6 +69,25 @@ def status_lines(path):
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip().startswith("{")]
 
 
+def hold_and_resume(lines, fault_t, back_t, what):
+    """Checks the statuses (cdik-listener --status-jsonl) around a fault at monotonic `fault_t` that ends at
+    `back_t`: TRACKING before it, HOLDING within one deadline (the last pose came at most one period before the
+    fault) plus the cycle that notices it, HOLDING until `back_t`, TRACKING after. Returns (ms from the fault to the
+    hold, the first TRACKING status after `back_t`)."""
+    before = [s for s in lines if s["t_s"] < fault_t]
+    assert before and before[-1]["state"] == "TRACKING", before[-3:]
+    # The loop's cycle at the fault, from the last status before it (125 Hz).
+    cycle_at_fault = before[-1]["cycle"] + (fault_t - before[-1]["t_s"]) / CYCLE_S
+    first_hold = next(s for s in lines if s["t_s"] >= fault_t and s["state"] == "HOLDING")
+    hold_after_ms = (first_hold["cycle"] - cycle_at_fault) * CYCLE_S * 1e3
+    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the {what}"
+    held = [s for s in lines if fault_t + 0.1 < s["t_s"] < back_t]
+    assert held and all(s["state"] == "HOLDING" for s in held), [s["state"] for s in held][:5]
+    resumed = next((s for s in lines if s["t_s"] > back_t and s["state"] == "TRACKING"), None)
+    assert resumed is not None, f"no TRACKING after the {what} ended"
+    return hold_after_ms, resumed
+
+
 def test_a_second_operator_is_refused_until_the_first_falls_silent(tmp_path):
     scenario.require_executables()
     procs = Processes(tmp_path)
@@ -131,21 +150,9 @@ def test_kill_9_of_the_operator_holds_within_a_deadline_and_resumes(tmp_path):
     finally:
         procs.stop_all()
     result = json.loads(summary.read_text())
-    lines = status_lines(statuses)
-    before = [s for s in lines if s["t_s"] < killed]
-    assert before and before[-1]["state"] == "TRACKING", before[-3:]
-    # The loop's cycle at the kill, from the last status before it (125 Hz); the hold must come within one deadline
-    # of the last pose (sent at most one period before the kill) plus the cycle that notices it.
-    cycle_at_kill = before[-1]["cycle"] + (killed - before[-1]["t_s"]) / CYCLE_S
-    first_hold = next(s for s in lines if s["t_s"] >= killed and s["state"] == "HOLDING")
-    hold_after_ms = (first_hold["cycle"] - cycle_at_kill) * CYCLE_S * 1e3
-    held = [s for s in lines if killed + 0.1 < s["t_s"] < returned]
-    assert held and all(s["state"] == "HOLDING" for s in held), held[:3]
-    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the kill"
-    assert any(s["state"] == "TRACKING" for s in lines if s["t_s"] > returned), "no resume when the operator returned"
+    hold_after_ms, _ = hold_and_resume(status_lines(statuses), killed, returned, "kill")
     assert_safe(result)
-    print(f"kill -9: HOLDING by cycle {first_hold['cycle']} ({hold_after_ms:.1f} ms after the kill, status seen "
-          f"{(first_hold['t_s'] - killed) * 1e3:.1f} ms after); resumed; {result['commands']} commands at "
+    print(f"kill -9: HOLDING {hold_after_ms:.1f} ms after the kill; resumed; {result['commands']} commands at "
           f"{result['rate_hz']:.1f} Hz, max |qd| {result['max_velocity']:.3f} rad/s, independent min distance "
           f"{result['independent_min_distance_m'] * 1e3:.2f} mm")
 
@@ -404,17 +411,7 @@ def test_a_network_partition_holds_and_heals(tmp_path):
         finally:
             procs.stop_all()
     result = json.loads(summary.read_text())
-    lines = status_lines(statuses)
-    before = [s for s in lines if s["t_s"] < cut]
-    assert before and before[-1]["state"] == "TRACKING", before[-3:]
-    cycle_at_cut = before[-1]["cycle"] + (cut - before[-1]["t_s"]) / CYCLE_S
-    first_hold = next(s for s in lines if s["t_s"] >= cut and s["state"] == "HOLDING")
-    hold_after_ms = (first_hold["cycle"] - cycle_at_cut) * CYCLE_S * 1e3
-    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the cut"
-    held = [s for s in lines if cut + 0.1 < s["t_s"] < healed]
-    assert held and all(s["state"] == "HOLDING" for s in held), [s["state"] for s in held][:5]
-    resumed = next((s for s in lines if s["t_s"] > healed and s["state"] == "TRACKING"), None)
-    assert resumed is not None, "no resume after the link healed"
+    hold_after_ms, resumed = hold_and_resume(status_lines(statuses), cut, healed, "cut")
     assert_safe(result)
     print(f"partition 2 s: HOLDING {hold_after_ms:.1f} ms after the cut, TRACKING "
           f"{(resumed['t_s'] - healed) * 1e3:.0f} ms after the heal; {result['commands']} commands at "
