@@ -10,6 +10,7 @@ add_library(cdik_node_lib STATIC
   src/input_intake.cpp
   src/input_rejections.cpp
   src/joint_naming.cpp
+  src/joint_state_validation.cpp
   src/logging.cpp
   src/loop_wakeup.cpp
   src/node.cpp

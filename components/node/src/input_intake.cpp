@@ -6,8 +6,6 @@
 #include <spdlog/spdlog.h>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include <cmath>
-
 #include "cdik/node/clock.hpp"
 #include "cdik/node/dds_support.hpp"
 #include "geometry_msgs/msg/PoseStamped.h"
@@ -108,68 +106,29 @@ bool PoseIntake::latestForStartup(Eigen::Isometry3d& X_ST) {
 
 JointStateIntake::JointStateIntake(std::string topic, const std::vector<std::string>& scene_joint_names,
                                    SharedLatestValueSlot<JointStateSample>& slot, RejectionReporter& rejections)
-    : ReaderDiagnostics(std::move(topic)), slot_(slot), rejections_(rejections) {
-  const auto count = static_cast<Eigen::Index>(scene_joint_names.size());
-  for (std::size_t i = 0; i < scene_joint_names.size(); ++i) index_by_name_[scene_joint_names[i]] = static_cast<int>(i);
-  accumulated_.q = core::SceneVector::Zero(count);
-  accumulated_.qd = core::SceneVector::Zero(count);
-  updated_ns_.assign(scene_joint_names.size(), 0);
-  seen_.assign(scene_joint_names.size(), false);
-  seen_velocity_.assign(scene_joint_names.size(), false);
-}
+    : ReaderDiagnostics(std::move(topic)), slot_(slot), rejections_(rejections), assembler_(scene_joint_names) {}
 
 void JointStateIntake::on_data_available(fdds::DataReader* reader) {
   sensor_msgs::msg::dds_::JointState_ sample;
   fdds::SampleInfo info;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
-    const std::size_t names = sample.name().size();
-    if (sample.position().size() != names || (!sample.velocity().empty() && sample.velocity().size() != names)) {
-      rejections_.reportRejection(topic(), "sizes differ: " + std::to_string(names) + " names, " +
-                                               std::to_string(sample.position().size()) + " positions, " +
-                                               std::to_string(sample.velocity().size()) + " velocities");
-      continue;
-    }
-    bool finite = true;
-    for (double value : sample.position()) finite = finite && std::isfinite(value);
-    for (double value : sample.velocity()) finite = finite && std::isfinite(value);
-    if (!finite) {
-      rejections_.reportRejection(topic(), "a position or velocity is not finite");
+    const std::string refusal = checkJointState(sample.name(), sample.position(), sample.velocity());
+    if (!refusal.empty()) {
+      rejections_.reportRejection(topic(), refusal);
       continue;
     }
     const std::int64_t now = monotonicNs();
     std::lock_guard<std::mutex> lock(accumulator_mutex_);
-    for (std::size_t i = 0; i < names; ++i) {
-      const auto found = index_by_name_.find(sample.name()[i]);
-      if (found == index_by_name_.end()) continue;
-      const auto index = static_cast<std::size_t>(found->second);
-      accumulated_.q[found->second] = sample.position()[i];
-      if (!sample.velocity().empty()) {
-        accumulated_.qd[found->second] = sample.velocity()[i];
-        seen_velocity_[index] = true;
-      }
-      updated_ns_[index] = now;
-      seen_[index] = true;
-    }
-    bool complete = true;
-    bool velocity = true;
-    std::int64_t oldest = now;
-    for (std::size_t i = 0; i < seen_.size(); ++i) {
-      complete = complete && seen_[i];
-      velocity = velocity && seen_velocity_[i];
-      oldest = std::min(oldest, updated_ns_[i]);
-    }
-    accumulated_.complete = complete;
-    accumulated_.has_velocity = velocity;
-    accumulated_.oldest_update_ns = oldest;
-    slot_.publish(accumulated_);
+    assembler_.merge(sample.name(), sample.position(), sample.velocity(), now);
+    slot_.publish(assembler_.state());
   }
 }
 
 bool JointStateIntake::completeState(core::SceneVector& q) {
   std::lock_guard<std::mutex> lock(accumulator_mutex_);
-  if (!accumulated_.complete) return false;
-  q = accumulated_.q;
+  if (!assembler_.state().complete) return false;
+  q = assembler_.state().q;
   return true;
 }
 

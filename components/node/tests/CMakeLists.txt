@@ -3,8 +3,9 @@
 # Process tests (pytest, venv): the real node, operator and listener executables over real Fast DDS.
 
 cdik_add_gtest(cdik_node_tests
-  SOURCES test_node_config.cpp test_pose_validation.cpp test_realtime_primitives.cpp test_config_and_names.cpp
-          test_qos_profiles.cpp test_control_loop.cpp test_dds_endpoints.cpp test_status_loop_alive.cpp
+  SOURCES test_node_config.cpp test_pose_validation.cpp test_joint_state_validation.cpp test_realtime_primitives.cpp
+          test_config_and_names.cpp test_qos_profiles.cpp test_control_loop.cpp test_dds_endpoints.cpp
+          test_status_loop_alive.cpp
   LIBS cdik_node_lib cdik_tools
   LABELS node)
 

@@ -20,6 +20,7 @@
 #include "cdik/core/target_motion.hpp"
 #include "cdik/node/config_mailbox.hpp"
 #include "cdik/node/event_ring.hpp"
+#include "cdik/node/joint_state_validation.hpp"
 #include "cdik/node/latency_histogram.hpp"
 #include "cdik/node/latest_value_slot.hpp"
 #include "cdik/node/loop_wakeup.hpp"
@@ -41,15 +42,6 @@ struct TargetSample {
   std::int64_t received_ns = 0;                            ///< monotonic ns when the intake accepted it
   std::int64_t stamp_ns = 0;                               ///< its header.stamp, realtime ns
   std::uint64_t sequence = 0;                              ///< accepted poses of this chain so far
-};
-
-/// The measured state, assembled by the joint-state intake (names matched to scene joints).
-struct JointStateSample {
-  core::SceneVector q;   ///< rad (m)
-  core::SceneVector qd;  ///< rad/s (m/s); valid when has_velocity
-  bool has_velocity = false;
-  bool complete = false;              ///< every scene joint has been received at least once
-  std::int64_t oldest_update_ns = 0;  ///< monotonic ns of the least recently updated joint
 };
 
 /// Where the loop's inputs arrive. Owned by the node; intakes publish, the loop is the one consumer.

@@ -15,11 +15,11 @@
 #include <mutex>
 #include <string>
 #include <thread>
-#include <unordered_map>
 #include <vector>
 
 #include "cdik/node/control_loop.hpp"
 #include "cdik/node/input_rejections.hpp"
+#include "cdik/node/joint_state_validation.hpp"
 #include "cdik/node/obstacle_seam.hpp"
 #include "cdik/node/pose_validation.hpp"
 #include "cdik/ros_dds/diagnostics.hpp"
@@ -72,8 +72,8 @@ class PoseIntake final : public ReaderDiagnostics {
   Eigen::Isometry3d startup_target_ = Eigen::Isometry3d::Identity();
 };
 
-/// /joint_states: matches names to scene joints (unknown names are ignored: grippers, other robots), checks
-/// sizes and finiteness, assembles the scene's state.
+/// /joint_states: checks sizes and finiteness, matches names to scene joints (unknown names are ignored: grippers,
+/// other robots) and assembles the scene's state (joint_state_validation.hpp).
 class JointStateIntake final : public ReaderDiagnostics {
  public:
   JointStateIntake(std::string topic, const std::vector<std::string>& scene_joint_names,
@@ -85,14 +85,10 @@ class JointStateIntake final : public ReaderDiagnostics {
   bool completeState(core::SceneVector& q);
 
  private:
-  std::unordered_map<std::string, int> index_by_name_;
   SharedLatestValueSlot<JointStateSample>& slot_;
   RejectionReporter& rejections_;
   std::mutex accumulator_mutex_;  // receive threads of different transports may call concurrently
-  JointStateSample accumulated_;
-  std::vector<std::int64_t> updated_ns_;
-  std::vector<bool> seen_;
-  std::vector<bool> seen_velocity_;
+  JointStateAssembler assembler_;
 };
 
 /// The OctoMap readers' thread: WaitSet on data_available, take, hand to the sink, report refusals.
