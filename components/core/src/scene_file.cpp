@@ -202,13 +202,9 @@ ChainSpec readRobot(const YAML::Node& node, const std::string& path, const std::
 
 }  // namespace
 
-SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source, const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& error) {
-    throw std::invalid_argument(source + ": not valid YAML: " + error.what());
-  }
+namespace {
+
+SceneFile readScene(const YAML::Node& root, const std::string& source, const std::string& base_dir) {
   const Fields fields(
       root, "", source,
       {"extends", "scene_frame", "fixed_frames", "robots", "obstacles", "attached", "allowed_collisions",
@@ -312,6 +308,24 @@ SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source
   }
   scene.config.validate();
   return scene;
+}
+
+}  // namespace
+
+SceneFile parseSceneYaml(const std::string& yaml_text, const std::string& source, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& error) {
+    throw std::invalid_argument(source + ": not valid YAML: " + error.what());
+  }
+  try {
+    return readScene(root, source, base_dir);
+  } catch (const YAML::Exception& error) {
+    // A value of the wrong kind where yaml-cpp converts it (a list as a mapping key, a mapping as a body name):
+    // the documented error type, not yaml-cpp's.
+    throw std::invalid_argument(source + ": " + error.what());
+  }
 }
 
 SceneFile loadSceneFile(const std::string& name_or_path) {

@@ -86,6 +86,14 @@ TEST(SceneFile, MinimalSceneUsesDefaults) {
   EXPECT_EQ(scene.spec.chains.at(0).tool_link, "tool0");
 }
 
+// Found by the scene reader's fuzz target (tests/fuzz): yaml-cpp's conversion errors escaped as YAML::Exception.
+TEST(SceneFile, ValuesOfTheWrongKindAreInvalidArgumentsToo) {
+  for (const std::string tail : {"? [a]\n: 1\n", "fixed_frames:\n  ? {a: 1}\n  : {xyz: [0, 0, 0]}\n",
+                                 "allowed_collisions:\n  - [{a: 1}, box]\n", "self_collision: [true]\n"}) {
+    EXPECT_THROW(parseSceneYaml(std::string(kMinimal) + tail, "test.yaml", ""), std::invalid_argument) << tail;
+  }
+}
+
 TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
   const std::string error = errorOf(std::string(kMinimal) + "parameters:\n  clearance: -0.01\n");
   EXPECT_NE(error.find("parameters.clearance"), std::string::npos) << error;
