@@ -96,6 +96,10 @@ ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std:
   // The path from the tool up to the base.
   std::vector<urdf::LinkConstSharedPtr> path;
   for (urdf::LinkConstSharedPtr link = tool; link; link = link->getParent()) {
+    // urdfdom accepts a loop of joints away from the root (a joint from a link to itself): the walk would not end.
+    if (std::find(path.begin(), path.end(), link) != path.end()) {
+      throw std::runtime_error(where + ": link '" + link->name + "' is its own ancestor (a loop of joints)");
+    }
     path.push_back(link);
     if (link->name == base_name) break;
   }
@@ -169,9 +173,10 @@ ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std:
     Eigen::Isometry3d X_AL = Eigen::Isometry3d::Identity();
     urdf::LinkConstSharedPtr current = link;
     bool attached = true;
-    while (current && !links.placement.count(current->name)) {
+    for (std::size_t steps = 0; current && !links.placement.count(current->name); ++steps) {
       const urdf::JointConstSharedPtr joint = current->parent_joint;
-      if (!joint || joint->type != urdf::Joint::FIXED) {
+      // More steps than links: a loop of fixed joints, not a way to the chain.
+      if (!joint || joint->type != urdf::Joint::FIXED || steps > all_links.size()) {
         attached = false;
         break;
       }

@@ -94,6 +94,22 @@ TEST(SceneFile, ValuesOfTheWrongKindAreInvalidArgumentsToo) {
   }
 }
 
+// Found by the URDF fuzz target (tests/fuzz): urdfdom accepts a joint from a link to itself, and the walk from the
+// tool to the base never ended (cdik_node hung at start-up).
+TEST(SceneFile, ALoopOfJointsIsRefused) {
+  SceneFile scene = parseSceneYaml(kMinimal, "test.yaml", "");
+  std::string& urdf = scene.spec.chains.at(0).urdf_xml;
+  const std::size_t at = urdf.find("<parent link=\"wrist_2_link\"/>");
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, std::string("<parent link=\"wrist_2_link\"/>").size(), "<parent link=\"wrist_3_link\"/>");
+  try {
+    buildScene(scene.spec);
+    FAIL() << "a URDF with a loop of joints was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("is its own ancestor"), std::string::npos) << error.what();
+  }
+}
+
 TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
   const std::string error = errorOf(std::string(kMinimal) + "parameters:\n  clearance: -0.01\n");
   EXPECT_NE(error.find("parameters.clearance"), std::string::npos) << error;
