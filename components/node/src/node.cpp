@@ -27,6 +27,7 @@
 #include "cdik/node/startup_settle.hpp"
 #include "cdik/node/startup_state.hpp"
 #include "cdik/node/status_publisher.hpp"
+#include "cdik/ros_dds/tolerant_type_support.hpp"
 #include "cdik_msgs/msg/StatusPubSubTypes.h"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "octomap_msgs/msg/OctomapPubSubTypes.h"
@@ -102,9 +103,10 @@ struct CdikNode::Impl {
   // DDS entities: the endpoints owned by `entities`, the participant deleted by teardown() after them.
   fdds::DomainParticipant* participant = nullptr;
   std::unique_ptr<ros_dds::DdsEntities> entities;
-  fdds::TypeSupport pose_type{new geometry_msgs::msg::dds_::PoseStamped_PubSubType()};
-  fdds::TypeSupport joint_state_type{new sensor_msgs::msg::dds_::JointState_PubSubType()};
-  fdds::TypeSupport octomap_type{new octomap_msgs::msg::dds_::Octomap_PubSubType()};
+  // What peers send is decoded by the tolerant type supports: a payload that does not decode is an empty sample.
+  fdds::TypeSupport pose_type{new ros_dds::TolerantPubSubType<geometry_msgs::msg::dds_::PoseStamped_PubSubType>()};
+  fdds::TypeSupport joint_state_type{new ros_dds::TolerantPubSubType<sensor_msgs::msg::dds_::JointState_PubSubType>()};
+  fdds::TypeSupport octomap_type{new ros_dds::TolerantPubSubType<octomap_msgs::msg::dds_::Octomap_PubSubType>()};
   fdds::TypeSupport status_type{new cdik_msgs::msg::dds_::Status_PubSubType()};
   fdds::TypeSupport multi_array_type{new std_msgs::msg::dds_::Float64MultiArray_PubSubType()};
   std::vector<fdds::DataReader*> readers;

@@ -13,6 +13,7 @@
 #include "cdik/ros_dds/entities.hpp"
 #include "cdik/ros_dds/node_graph.hpp"
 #include "cdik/ros_dds/service_server.hpp"
+#include "cdik/ros_dds/tolerant_type_support.hpp"
 #include "cdik_msgs/msg/ParameterUpdateResultPubSubTypes.h"
 #include "parameter_messages.hpp"
 #include "parameter_queries.hpp"
@@ -78,7 +79,7 @@ struct ParameterServer::Impl {
     event_writer = dds.createWriter<rcl_interfaces::msg::dds_::ParameterEvent_PubSubType>(
         ddsTopicName(kParameterEventsTopic), "ros2_parameter_events_writer", event_matches);
     if (options.parameter_topic) {
-      update_reader = dds.createReader<rcl_interfaces::msg::dds_::Parameter_PubSubType>(
+      update_reader = dds.createReader<ros_dds::TolerantPubSubType<rcl_interfaces::msg::dds_::Parameter_PubSubType>>(
           ddsTopicName(parameterUpdatesTopic(fqn)), "cdik_parameter_updates_reader", update_events);
       result_writer = dds.createWriter<cdik_msgs::msg::dds_::ParameterUpdateResult_PubSubType>(
           ddsTopicName(parameterUpdateResultsTopic(fqn)), "cdik_parameter_update_results_writer");
