@@ -18,6 +18,9 @@ option(CDIK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(CDIK_BUILD_TESTS "Build the tests" ON)
 option(CDIK_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(CDIK_BUILD_NODE "Build the DDS node and tools (off: msgs + core only)" ON)
+# libFuzzer targets (need clang with libFuzzer: Debian's clang + libclang-rt-14-dev): the OctoMap decoder's
+# (components/obstacles/fuzz) and those of tests/fuzz (config, scene, pose, joint-state and parameter inputs).
+option(CDIK_FUZZ "Build the fuzz targets (a clang sub-build; needs clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -5,6 +5,11 @@ add_test(NAME find_package_cdik
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_find_package_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(find_package_cdik PROPERTIES LABELS package)
 
+# Fuzz targets of what cdik decodes from outside (issue 15, point 3): built with -DCDIK_FUZZ=ON.
+if(CDIK_BUILD_NODE)
+  add_subdirectory(fuzz)
+endif()
+
 # Interoperability with ROS 2-style Python nodes on Cyclone DDS, across hosts, and the wire check (issue 7).
 if(CDIK_BUILD_NODE)
   add_subdirectory(interop)

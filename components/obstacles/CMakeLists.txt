@@ -20,7 +20,6 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The decoder's libFuzzer target (needs clang with libFuzzer: Debian's clang + libclang-rt-14-dev). A gcc build
 # builds it as a small clang sub-build of fuzz/ (decoder sources only); the tests then run it for a bounded time.
-option(CDIK_FUZZ "Build the OctoMap decoder fuzzer (needs clang)" OFF)
 set(cdik_obstacles_fuzzer "")
 if(CDIK_FUZZ)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
