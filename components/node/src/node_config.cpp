@@ -406,10 +406,11 @@ NodeConfig parseNodeConfig(const std::string& yaml_text, const std::string& sour
   } catch (const YAML::Exception& error) {
     throw NodeConfigError(source + ": not valid YAML: " + error.what());
   }
-  const Section root(document, "", source,
-                     {"scene", "node", "dds", "topics", "qos", "loop", "state", "startup", "input", "command",
-                      "controller_output", "status", "security", "visual", "obstacles", "logging", "parameters"});
   try {
+    // Inside the try too: the top level's keys are converted to text here (a mapping as a key throws).
+    const Section root(document, "", source,
+                       {"scene", "node", "dds", "topics", "qos", "loop", "state", "startup", "input", "command",
+                        "controller_output", "status", "security", "visual", "obstacles", "logging", "parameters"});
     readConfig(root, base_dir, config);
   } catch (const YAML::Exception& error) {
     throw NodeConfigError(source + ": " + error.what());

@@ -113,6 +113,12 @@ parameters: {clearance: 0.02, pgs_max_iterations: 50}
   EXPECT_DOUBLE_EQ(config.parameters.at("pgs_max_iterations"), 50.0);
 }
 
+// Found by the config reader's fuzz target (tests/fuzz): a mapping as a top-level key escaped as YAML::Exception.
+TEST(NodeConfig, AKeyThatIsNotTextIsAConfigError) {
+  expectError("{loop: {trigger: pose}, {clearance: 0.02}: 1}\n", {"test.yaml"});
+  expectError("? [a, b]\n: 1\n", {"test.yaml"});
+}
+
 TEST(NodeConfig, UnknownFieldsNameTheFieldAndWhatIsAllowed) {
   expectError("loop: {rate_hz: 3}\n", {"test.yaml", "loop.rate_hz", "unknown field", "trigger"});
   expectError("lop: {}\n", {"lop", "unknown field", "loop"});
