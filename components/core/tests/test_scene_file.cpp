@@ -86,6 +86,30 @@ TEST(SceneFile, MinimalSceneUsesDefaults) {
   EXPECT_EQ(scene.spec.chains.at(0).tool_link, "tool0");
 }
 
+// Found by the scene reader's fuzz target (tests/fuzz): yaml-cpp's conversion errors escaped as YAML::Exception.
+TEST(SceneFile, ValuesOfTheWrongKindAreInvalidArgumentsToo) {
+  for (const std::string tail : {"? [a]\n: 1\n", "fixed_frames:\n  ? {a: 1}\n  : {xyz: [0, 0, 0]}\n",
+                                 "allowed_collisions:\n  - [{a: 1}, box]\n", "self_collision: [true]\n"}) {
+    EXPECT_THROW(parseSceneYaml(std::string(kMinimal) + tail, "test.yaml", ""), std::invalid_argument) << tail;
+  }
+}
+
+// Found by the URDF fuzz target (tests/fuzz): urdfdom accepts a joint from a link to itself, and the walk from the
+// tool to the base never ended (cdik_node hung at start-up).
+TEST(SceneFile, ALoopOfJointsIsRefused) {
+  SceneFile scene = parseSceneYaml(kMinimal, "test.yaml", "");
+  std::string& urdf = scene.spec.chains.at(0).urdf_xml;
+  const std::size_t at = urdf.find("<parent link=\"wrist_2_link\"/>");
+  ASSERT_NE(at, std::string::npos);
+  urdf.replace(at, std::string("<parent link=\"wrist_2_link\"/>").size(), "<parent link=\"wrist_3_link\"/>");
+  try {
+    buildScene(scene.spec);
+    FAIL() << "a URDF with a loop of joints was accepted";
+  } catch (const std::runtime_error& error) {
+    EXPECT_NE(std::string(error.what()).find("is its own ancestor"), std::string::npos) << error.what();
+  }
+}
+
 TEST(SceneFile, ParameterErrorsNameFieldValueAndRange) {
   const std::string error = errorOf(std::string(kMinimal) + "parameters:\n  clearance: -0.01\n");
   EXPECT_NE(error.find("parameters.clearance"), std::string::npos) << error;
