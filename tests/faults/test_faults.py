@@ -80,7 +80,9 @@ def hold_and_resume(lines, fault_t, back_t, what):
     cycle_at_fault = before[-1]["cycle"] + (fault_t - before[-1]["t_s"]) / CYCLE_S
     first_hold = next(s for s in lines if s["t_s"] >= fault_t and s["state"] == "HOLDING")
     hold_after_ms = (first_hold["cycle"] - cycle_at_fault) * CYCLE_S * 1e3
-    assert hold_after_ms <= (DEADLINE_S + 2 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the {what}"
+    # Bound: the deadline, the cycle that notices, and one more for the status's delivery (the cycle at the fault is
+    # estimated from a status's receipt time; the tests publish a status every cycle, status.rate 125).
+    assert hold_after_ms <= (DEADLINE_S + 3 * CYCLE_S) * 1e3, f"HOLDING {hold_after_ms:.1f} ms after the {what}"
     held = [s for s in lines if fault_t + 0.1 < s["t_s"] < back_t]
     assert held and all(s["state"] == "HOLDING" for s in held), [s["state"] for s in held][:5]
     resumed = next((s for s in lines if s["t_s"] > back_t and s["state"] == "TRACKING"), None)
@@ -133,7 +135,7 @@ def test_kill_9_of_the_operator_holds_within_a_deadline_and_resumes(tmp_path):
     procs = Processes(tmp_path)
     domain = DOMAIN_KILLED_OPERATOR
     try:
-        node = start_node(procs, tmp_path, domain)
+        node = start_node(procs, tmp_path, domain, "status: {rate: 125}\n")
         listener, summary, statuses = start_listener(procs, tmp_path, domain, 7)
         operator = procs.start("operator", [scenario.OPERATOR, "--domain", domain, "--duration", "20"], Host())
         scenario.wait_for(lambda: "-> TRACKING" in node.output(), 30, "TRACKING", [node])
@@ -389,7 +391,7 @@ def test_a_network_partition_holds_and_heals(tmp_path):
         try:
             config = tmp_path / "cdik.yaml"
             config.write_text(f"dds: {{domain_id: {domain}, participant_profile: cdik_participant_udp}}\n"
-                              "startup: {first_pose_wait: 0}\n")
+                              "startup: {first_pose_wait: 0}\nstatus: {rate: 125}\n")
             node = procs.start("node", [scenario.NODE, "--config", config], hosts.host("node"))
             scenario.wait_for(lambda: "running; SIGINT or SIGTERM stops" in node.output(), 60, "the node", [node])
             summary, statuses = tmp_path / "listener.json", tmp_path / "status.jsonl"
