@@ -8,6 +8,7 @@
 
 #include "cdik/node/clock.hpp"
 #include "cdik/node/dds_support.hpp"
+#include "cdik/ros_dds/tolerant_type_support.hpp"
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "octomap_msgs/msg/Octomap.h"
 #include "sensor_msgs/msg/JointState.h"
@@ -15,6 +16,19 @@
 namespace cdik::node {
 
 namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+/// A sample whose payload did not decode (TolerantPubSubType handed over an empty message): refused with the size.
+bool refuseUndecodable(const std::string& topic, const char* type, RejectionReporter& rejections) {
+  const std::size_t bytes = ros_dds::undecodedPayloadBytes();
+  if (bytes == 0) return false;
+  rejections.reportRejection(
+      topic, "not decodable: the " + std::to_string(bytes) + "-byte payload is not a " + type + " in CDR");
+  return true;
+}
+
+}  // namespace
 
 PoseIntake::PoseIntake(std::string topic, PoseValidator validator, SharedLatestValueSlot<TargetSample>& slot,
                        LoopWakeup& wakeup, RejectionReporter& rejections, double operator_handover_s)
@@ -52,6 +66,7 @@ void PoseIntake::on_data_available(fdds::DataReader* reader) {
   const bool from_any_reader = deadline_reader != nullptr && reader != deadline_reader;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    if (refuseUndecodable(topic(), "geometry_msgs/PoseStamped", rejections_)) continue;
     // The deadline reader has this writer too: the pose is taken there (once).
     if (from_any_reader && deadline_writers_.contains(info.sample_identity.writer_guid())) continue;
     PoseInput pose;
@@ -118,6 +133,7 @@ void JointStateIntake::on_data_available(fdds::DataReader* reader) {
   fdds::SampleInfo info;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
+    if (refuseUndecodable(topic(), "sensor_msgs/JointState", rejections_)) continue;
     const std::string refusal = checkJointState(sample.name(), sample.position(), sample.velocity());
     if (!refusal.empty()) {
       rejections_.reportRejection(topic(), refusal);
@@ -182,6 +198,12 @@ void MapIntake::run() {
       while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         received_.fetch_add(1, std::memory_order_relaxed);
+        if (const std::size_t bad = ros_dds::undecodedPayloadBytes(); bad > 0) {
+          rejections_.reportRejection(topic, "not decodable: the " + std::to_string(bad) +
+                                                 "-byte payload is not an octomap_msgs/Octomap in CDR; the previous "
+                                                 "map stays in use");
+          continue;
+        }
         ObstacleMapSample map;
         map.topic = topic;
         map.frame_id = sample.header().frame_id();

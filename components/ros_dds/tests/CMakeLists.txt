@@ -2,7 +2,7 @@
 # the SEDP heartbeat repeats in one process; the type hashes against ROS 2 Jazzy's own (../shared, skipped when absent).
 cdik_add_gtest(cdik_ros_dds_tests
   SOURCES test_names.cpp test_raw_payload.cpp test_node_graph.cpp test_unicast_udp_transport.cpp
-    test_sedp_heartbeat_repeater.cpp test_security.cpp
+    test_sedp_heartbeat_repeater.cpp test_security.cpp test_tolerant_type_support.cpp
   LIBS cdik_ros_dds
   LABELS ros_dds)
 
