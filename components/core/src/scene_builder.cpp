@@ -78,6 +78,20 @@ struct ChainLinks {
   std::map<std::string, std::pair<int, Eigen::Isometry3d>> placement;
 };
 
+/// urdfdom models a loop of joints (which it accepts away from the root) as a cycle of shared_ptrs that is never
+/// freed: the links' references to each other are cut when the chain's model goes.
+struct UnlinkOnExit {
+  urdf::ModelInterfaceSharedPtr model;
+  ~UnlinkOnExit() {
+    if (!model) return;
+    for (auto& entry : model->links_) {
+      entry.second->child_joints.clear();
+      entry.second->child_links.clear();
+      entry.second->parent_joint.reset();
+    }
+  }
+};
+
 /// Builds one chain from its URDF: the path base_link -> tool_link becomes the actuated joints (fixed joints
 /// folded into the next joint's origin); every other link fixed to the path is attached to its path ancestor.
 ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std::pair<std::string, ShapeSpec>>& shapes,
@@ -88,6 +102,7 @@ ChainModel buildChain(const ChainSpec& spec, ChainLinks& links, std::vector<std:
   }
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(spec.urdf_xml);
   if (!urdf) throw std::runtime_error(where + ": the URDF does not parse (urdfdom's reason is on stderr)");
+  const UnlinkOnExit unlink_on_exit{urdf};
   const std::string base_name = spec.base_link.empty() ? urdf->getRoot()->name : spec.base_link;
   if (!urdf->getLink(base_name)) throw std::runtime_error(where + ": base link '" + base_name + "' is not in the URDF");
   urdf::LinkConstSharedPtr tool = urdf->getLink(spec.tool_link);
