@@ -69,9 +69,7 @@ void PoseIntake::on_data_available(fdds::DataReader* reader) {
     if (refuseUndecodable(topic(), "geometry_msgs/PoseStamped", rejections_)) continue;
     // The deadline reader has this writer too: the pose is taken there (once).
     if (from_any_reader && deadline_writers_.contains(info.sample_identity.writer_guid())) continue;
-    PoseInput pose;
-    pose.frame_id = sample.header().frame_id();
-    pose.stamp_ns = rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+    PoseInput pose = poseInputOf(sample);
     if (pose.stamp_ns == 0) {
       // `ros2 topic pub` (and many scripts) leave header.stamp at 0: such a pose is taken as stamped on receipt.
       pose.stamp_ns = realtimeNs();
@@ -82,13 +80,6 @@ void PoseIntake::on_data_available(fdds::DataReader* reader) {
             topic());
       }
     }
-    pose.position[0] = sample.pose().position().x();
-    pose.position[1] = sample.pose().position().y();
-    pose.position[2] = sample.pose().position().z();
-    pose.orientation_xyzw[0] = sample.pose().orientation().x();
-    pose.orientation_xyzw[1] = sample.pose().orientation().y();
-    pose.orientation_xyzw[2] = sample.pose().orientation().z();
-    pose.orientation_xyzw[3] = sample.pose().orientation().w();
     Eigen::Isometry3d X_ST;
     PoseRejection kind = PoseRejection::kNone;
     std::string reason;

@@ -27,6 +27,20 @@ const char* toString(PoseRejection rejection) {
   return "?";
 }
 
+PoseInput poseInputOf(const geometry_msgs::msg::dds_::PoseStamped_& sample) {
+  PoseInput pose;
+  pose.frame_id = sample.header().frame_id();
+  pose.stamp_ns = rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+  pose.position[0] = sample.pose().position().x();
+  pose.position[1] = sample.pose().position().y();
+  pose.position[2] = sample.pose().position().z();
+  pose.orientation_xyzw[0] = sample.pose().orientation().x();
+  pose.orientation_xyzw[1] = sample.pose().orientation().y();
+  pose.orientation_xyzw[2] = sample.pose().orientation().z();
+  pose.orientation_xyzw[3] = sample.pose().orientation().w();
+  return pose;
+}
+
 PoseValidator::PoseValidator(const core::SceneFile& scene, const core::SceneModel& model, int chain_index,
                              const PoseCheckLimits& limits)
     : limits_(limits) {

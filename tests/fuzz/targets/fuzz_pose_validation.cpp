@@ -80,17 +80,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   geometry_msgs::msg::dds_::PoseStamped_ sample;
   if (!type.deserialize(&payload, &sample)) return 0;
 
-  PoseInput pose;
-  pose.frame_id = sample.header().frame_id();
-  pose.stamp_ns = cdik::node::rosTimeToNs(sample.header().stamp().sec(), sample.header().stamp().nanosec());
+  PoseInput pose = cdik::node::poseInputOf(sample);
   if (pose.stamp_ns == 0) pose.stamp_ns = cdik::fuzz::kNowRealtimeNs;
-  pose.position[0] = sample.pose().position().x();
-  pose.position[1] = sample.pose().position().y();
-  pose.position[2] = sample.pose().position().z();
-  pose.orientation_xyzw[0] = sample.pose().orientation().x();
-  pose.orientation_xyzw[1] = sample.pose().orientation().y();
-  pose.orientation_xyzw[2] = sample.pose().orientation().z();
-  pose.orientation_xyzw[3] = sample.pose().orientation().w();
 
   Eigen::Isometry3d X_ST = Eigen::Isometry3d::Identity();
   PoseRejection kind = PoseRejection::kNone;

@@ -14,6 +14,7 @@
 
 #include "cdik/core/scene_file.hpp"
 #include "cdik/core/scene_model.hpp"
+#include "geometry_msgs/msg/PoseStamped.h"
 
 namespace cdik::node {
 
@@ -24,6 +25,9 @@ struct PoseInput {
   double position[3] = {0.0, 0.0, 0.0};  ///< m, in frame_id
   double orientation_xyzw[4] = {0.0, 0.0, 0.0, 1.0};
 };
+
+/// A geometry_msgs/PoseStamped's fields as PoseInput; a stamp of 0 stays 0 (what it means is the caller's rule).
+PoseInput poseInputOf(const geometry_msgs::msg::dds_::PoseStamped_& sample);
 
 enum class PoseRejection : std::uint8_t {
   kNone = 0,
